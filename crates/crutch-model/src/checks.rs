@@ -3,7 +3,12 @@
 //! 1. Both impact candidates re-solved at every strike from the OCP's
 //!    pre-impact state: exactly one is consistent and it is the one the style
 //!    hard-codes (two-phase: release; the keep-both candidate must be
-//!    inconsistent), and the OCP's post-impact velocity equals it.
+//!    inconsistent), and the OCP's post-impact velocity equals it. At a soft
+//!    touchdown (four-phase) instead: the touching-down contact arrives at
+//!    rest and the velocity is continuous. At every strike the keep-both
+//!    admissible approach cone ([`crate::impact::keep_both_cone`]) at the
+//!    strike pose is reported; when it is empty, a touchdown at rest is the
+//!    only keep-both consistent strike there.
 //! 2. `λ_y ≥ 0` and the clearance of the swinging contact on a fine
 //!    resampling of the interpolated solution (not only at the nodes).
 //! 3. Constraint drift of every closed contact: `|c| < 1e-5 m`,
@@ -11,14 +16,15 @@
 //!    practical meshes, spec §5.3).
 //! 4. Work–energy balance over the cycle: `∮ τ (σ̇ − φ̇) dt` (same
 //!    quadrature as the cost) equals the sum of the impact losses, to 1e-3
-//!    relative.
+//!    relative to the gross shoulder work `∮ |τ (σ̇ − φ̇)| dt` (or the losses
+//!    if larger).
 //! 5. Speed `(L1 + L2)/(ΣT)`.
 
 use ocp_core::Solution;
 use serde::{Deserialize, Serialize};
 
 use crate::gait::{GaitMetrics, decode_point, resample};
-use crate::impact::analyse_strike;
+use crate::impact::{analyse_strike, keep_both_cone};
 use crate::styles::{GaitProblem, parts::FloorPoint};
 
 /// Tolerances of the checks.
@@ -79,7 +85,16 @@ pub struct ImpactCheck {
     pub post_velocity_mismatch: f64,
     /// Kinetic energy lost by the OCP's jump [J] (positive).
     pub energy_loss_j: f64,
-    /// Check passed: the used candidate is consistent, the other is not, and the OCP agrees with it.
+    /// True if the style uses an impact-free touchdown at rest here.
+    pub soft_touchdown: bool,
+    /// max |C_new q̇⁻| of the touching-down contact [m/s].
+    pub touchdown_speed_m_per_s: f64,
+    /// Width of the keep-both admissible approach cone at the strike pose
+    /// [deg] (0: only a touchdown at rest is keep-both consistent).
+    pub keep_both_cone_deg: f64,
+    /// Check passed: the used candidate is consistent, the other is not, and
+    /// the OCP agrees with it (soft touchdown: the contact arrives at rest
+    /// within the velocity-drift tolerance and the velocity is continuous).
     pub passed: bool,
 }
 
@@ -119,7 +134,11 @@ pub struct PostChecks {
     pub shoulder_work_j: f64,
     /// Σ impact losses [J].
     pub impact_losses_j: f64,
-    /// |work − losses| / max(|losses|, 1e-12).
+    /// Gross shoulder work ∮ |τ (σ̇ − φ̇)| dt on the resampling [J].
+    pub shoulder_gross_work_j: f64,
+    /// |work − losses| / max(|losses|, gross work, 1e-12): relative to the
+    /// energy turnover, so that it stays defined when the losses vanish
+    /// (soft touchdowns); the gross work is ≥ |net work| = losses.
     pub work_energy_residual: f64,
     /// Residual within tolerance.
     pub work_energy_passed: bool,
@@ -151,7 +170,33 @@ pub fn post_checks_with(
         let post = decode_point(gp, sol, e.post_phase, 0);
         let loss = -crate::impact::carnot_loss(m, &pre.q, &pre.v, &post.v);
         let a = analyse_strike(m, &pre.q, &pre.v, e.new, e.old, 0.0);
+        let w = m.contact_velocity(e.new, &pre.q, &pre.v);
+        let touchdown_speed = w[0].abs().max(w[1].abs());
+        let cone_deg = keep_both_cone(m, &pre.q, e.new, e.old).map_or(f64::NAN, |c| c.width_deg);
+        let jump = (0..5)
+            .map(|i| (pre.v[i] - post.v[i]).abs())
+            .fold(0.0, f64::max);
+        let vel_tol = |v: &[f64; 5]| {
+            tol.impact_velocity
+                .max(1e-6 * (1.0 + v.iter().fold(0.0f64, |s, x| s.max(x.abs()))))
+        };
         let ic = match a {
+            Some(a) if e.soft => ImpactCheck {
+                event: e.name.clone(),
+                keep_both_old_normal_impulse_ns: a.keep_both_old_normal_impulse,
+                keep_both_new_normal_impulse_ns: a.keep_both_new_normal_impulse,
+                keep_both_consistent: a.keep_both_consistent,
+                release_new_normal_impulse_ns: a.release_new_normal_impulse,
+                release_old_normal_velocity_m_per_s: a.release_old_normal_velocity,
+                release_consistent: a.release_consistent,
+                style_uses_release: false,
+                post_velocity_mismatch: jump,
+                energy_loss_j: loss,
+                soft_touchdown: true,
+                touchdown_speed_m_per_s: touchdown_speed,
+                keep_both_cone_deg: cone_deg,
+                passed: touchdown_speed <= tol.drift_velocity_m_per_s && jump <= vel_tol(&post.v),
+            },
             Some(a) => {
                 let used = if e.release { &a.release } else { &a.keep_both };
                 let mismatch = (0..5)
@@ -173,12 +218,10 @@ pub fn post_checks_with(
                     style_uses_release: e.release,
                     post_velocity_mismatch: mismatch,
                     energy_loss_j: loss,
-                    passed: used_ok
-                        && !other_ok
-                        && mismatch
-                            <= tol.impact_velocity.max(
-                                1e-6 * (1.0 + post.v.iter().fold(0.0f64, |s, v| s.max(v.abs()))),
-                            ),
+                    soft_touchdown: false,
+                    touchdown_speed_m_per_s: touchdown_speed,
+                    keep_both_cone_deg: cone_deg,
+                    passed: used_ok && !other_ok && mismatch <= vel_tol(&post.v),
                 }
             }
             None => ImpactCheck {
@@ -192,6 +235,9 @@ pub fn post_checks_with(
                 style_uses_release: e.release,
                 post_velocity_mismatch: f64::NAN,
                 energy_loss_j: loss,
+                soft_touchdown: e.soft,
+                touchdown_speed_m_per_s: touchdown_speed,
+                keep_both_cone_deg: cone_deg,
                 passed: false,
             },
         };
@@ -243,7 +289,16 @@ pub fn post_checks_with(
     // 4. work–energy
     let losses: f64 = impacts.iter().map(|i| i.energy_loss_j).sum();
     let work = metrics.shoulder_work_j;
-    let resid = (work - losses).abs() / losses.abs().max(1e-12);
+    let mut gross = 0.0;
+    for ph in 0..n_ph {
+        let pts: Vec<_> = fine.iter().filter(|p| p.phase == ph).collect();
+        for w in pts.windows(2) {
+            let p0 = (w[0].tau * (w[0].v[2] - w[0].v[3])).abs();
+            let p1 = (w[1].tau * (w[1].v[2] - w[1].v[3])).abs();
+            gross += 0.5 * (p0 + p1) * (w[1].t_phase - w[0].t_phase);
+        }
+    }
+    let resid = (work - losses).abs() / losses.abs().max(gross).max(1e-12);
     let lambda_ok = min_lambda >= -tol.lambda_y_n;
     let clear_ok = !min_clear.is_finite() || min_clear >= -tol.clearance_m;
     let drift_ok = drift.iter().all(|d| d.passed);
@@ -259,6 +314,7 @@ pub fn post_checks_with(
         drift,
         drift_passed: drift_ok,
         shoulder_work_j: work,
+        shoulder_gross_work_j: gross,
         impact_losses_j: losses,
         work_energy_residual: resid,
         work_energy_passed: we_ok,

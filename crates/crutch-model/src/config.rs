@@ -120,6 +120,31 @@ impl StyleKind {
     }
 }
 
+/// How the four-phase style enters double support at its two strikes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum TouchdownKind {
+    /// Impact-free touchdown at rest (`C_new q̇⁻ = 0`, no impulse): the
+    /// keep-both strikes apart from a sliver of grazing approaches (see
+    /// `crate::impact::keep_both_cone`); regular for the solver.
+    #[default]
+    Soft,
+    /// The spec's keep-both impact with impulse variables and the validity
+    /// constraints `Λ_new,y ≥ 0`, `Λ_old,y ≥ 0`: nearly degenerate (the
+    /// admissible approach cone is a sliver of a few degrees or empty).
+    KeepBothImpact,
+}
+
+impl TouchdownKind {
+    /// Name as in the configuration file.
+    pub fn name(self) -> &'static str {
+        match self {
+            TouchdownKind::Soft => "soft",
+            TouchdownKind::KeepBothImpact => "keep-both-impact",
+        }
+    }
+}
+
 /// Dynamics formulation in collocation, spec §5.3.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
@@ -237,6 +262,12 @@ pub struct GaitConfig {
     pub style: StyleKind,
     /// Dynamics formulation.
     pub formulation: FormulationKind,
+    /// Four-phase style: how double support is entered at the strikes.
+    pub touchdown: TouchdownKind,
+    /// Four-phase soft touchdowns: allowed residual velocity of the
+    /// touching-down contact, per component [m/s] (0: at rest, exact; a
+    /// positive value is a relaxation for continuation studies).
+    pub touchdown_speed_tolerance_m_per_s: f64,
     /// If set, the average speed (L1 + L2)/(T1 + T3) is fixed to this value [m/s].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub prescribed_speed_m_per_s: Option<f64>,
@@ -252,6 +283,8 @@ impl Default for GaitConfig {
         Self {
             style: StyleKind::TwoPhase,
             formulation: FormulationKind::Partitioned,
+            touchdown: TouchdownKind::Soft,
+            touchdown_speed_tolerance_m_per_s: 0.0,
             prescribed_speed_m_per_s: None,
             prescribed_stride_m: None,
             bounds: Bounds::default(),
@@ -608,6 +641,16 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "-",
         "dynamics: \"partitioned\" (coordinate partitioning, default) or \"full\" (index-1, drifts)",
     ),
+    k(
+        "gait.touchdown",
+        "-",
+        "four-phase strikes: \"soft\" (touchdown at rest, default) or \"keep-both-impact\" (spec form, degenerate)",
+    ),
+    k(
+        "gait.touchdown_speed_tolerance_m_per_s",
+        "m/s",
+        "four-phase soft touchdowns: allowed residual contact velocity per component (0 = at rest; > 0 relaxes, for continuation)",
+    ),
     opt(
         "gait.prescribed_speed_m_per_s",
         "m/s",
@@ -844,6 +887,14 @@ impl RunConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.model.validate()?;
         let g = &self.gait;
+        let tol = g.touchdown_speed_tolerance_m_per_s;
+        if !(tol.is_finite() && tol >= 0.0) {
+            return Err(invalid(
+                "gait.touchdown_speed_tolerance_m_per_s",
+                tol.to_string(),
+                "a non-negative speed in m/s",
+            ));
+        }
         for (name, [lo, hi]) in g.bounds.pairs() {
             let field = format!("gait.bounds.{name}");
             if !(lo.is_finite() && hi.is_finite()) {

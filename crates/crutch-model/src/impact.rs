@@ -165,3 +165,94 @@ pub fn analyse_strike(
         release,
     })
 }
+
+/// The keep-both admissible approach cone at a configuration (§4.1,
+/// candidate 1): the directions of the striking contact's pre-impact
+/// velocity `w = C_new q̇⁻` for which the keep-both impact is consistent.
+///
+/// With the old contact at rest (`C_old q̇⁻ = 0`) the keep-both impulses
+/// are linear in `w`: `Λ = −(C M⁻¹ Cᵀ)⁻¹ [w; 0]`, so the normal impulses are
+/// `Λ_new,y = a·w` and `Λ_old,y = b·w` [N s per m/s]. The consistent and
+/// approaching directions are `{w : a·w ≥ 0, b·w ≥ 0, w_y ≤ 0}`, a cone
+/// through the origin. When it is empty (width 0), the only keep-both
+/// consistent strike at this configuration is one with `w = 0`: an
+/// impact-free touchdown at rest.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KeepBothCone {
+    /// `a`: new-contact normal impulse per unit approach velocity [N s/(m/s)].
+    pub new_normal_per_velocity: [f64; 2],
+    /// `b`: old-contact normal impulse per unit approach velocity [N s/(m/s)].
+    pub old_normal_per_velocity: [f64; 2],
+    /// Angular width of the admissible cone [deg] (0: only `w = 0`),
+    /// resolved to [`KEEP_BOTH_CONE_RESOLUTION_DEG`].
+    pub width_deg: f64,
+    /// Admissible direction range `[from, to]` [deg] (0° = forward,
+    /// −90° = straight down), if the cone is not empty.
+    pub range_deg: Option<[f64; 2]>,
+}
+
+/// Angular resolution of [`keep_both_cone`] [deg].
+pub const KEEP_BOTH_CONE_RESOLUTION_DEG: f64 = 0.01;
+
+/// The keep-both admissible approach cone of a strike of `new` while `old`
+/// is closed, at configuration `q` ([`KeepBothCone`]). `None` if the impact
+/// system is singular.
+pub fn keep_both_cone(
+    model: &CrutchModel,
+    q: &[f64; 5],
+    new: Contact,
+    old: Contact,
+) -> Option<KeepBothCone> {
+    let m = model.mass_matrix(q);
+    let cn = model.contact_jacobian(new, q);
+    let co = model.contact_jacobian(old, q);
+    let c: [[f64; 5]; 4] = [cn[0], cn[1], co[0], co[1]];
+    // M⁻¹ Cᵀ, column by column
+    let mut minv_ct = [[0.0; 4]; 5];
+    for k in 0..4 {
+        let mut a: Vec<f64> = m.iter().flatten().copied().collect();
+        let mut b: Vec<f64> = (0..5).map(|j| c[k][j]).collect();
+        solve_dense(5, &mut a, &mut b)?;
+        for j in 0..5 {
+            minv_ct[j][k] = b[j];
+        }
+    }
+    let mut amat = vec![0.0; 16];
+    for i in 0..4 {
+        for k in 0..4 {
+            amat[i * 4 + k] = (0..5).map(|j| c[i][j] * minv_ct[j][k]).sum();
+        }
+    }
+    // Λ for w = e_x and w = e_y
+    let mut lam = [[0.0; 4]; 2];
+    for (d, l) in lam.iter_mut().enumerate() {
+        let mut a = amat.clone();
+        let mut b = vec![0.0; 4];
+        b[d] = -1.0;
+        solve_dense(4, &mut a, &mut b)?;
+        l.copy_from_slice(&b);
+    }
+    let a = [lam[0][1], lam[1][1]];
+    let b = [lam[0][3], lam[1][3]];
+    let steps = (180.0 / KEEP_BOTH_CONE_RESOLUTION_DEG).round() as usize;
+    let mut first: Option<f64> = None;
+    let mut last: Option<f64> = None;
+    let mut count = 0usize;
+    // the lower half-plane, −180° … 0°, inclusive
+    for k in 0..=steps {
+        let deg = -180.0 + k as f64 * KEEP_BOTH_CONE_RESOLUTION_DEG;
+        let (s, cs) = deg.to_radians().sin_cos();
+        let ok = a[0] * cs + a[1] * s >= 0.0 && b[0] * cs + b[1] * s >= 0.0;
+        if ok {
+            first.get_or_insert(deg);
+            last = Some(deg);
+            count += 1;
+        }
+    }
+    Some(KeepBothCone {
+        new_normal_per_velocity: a,
+        old_normal_per_velocity: b,
+        width_deg: count.saturating_sub(1) as f64 * KEEP_BOTH_CONE_RESOLUTION_DEG,
+        range_deg: first.zip(last).map(|(f, l)| [f, l]),
+    })
+}

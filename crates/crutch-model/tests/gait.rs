@@ -1,7 +1,7 @@
 //! Gait solves: the default two-phase problem from the default guess and its
 //! post-checks, the independent CasADi + IPOPT reference optimum, mesh
 //! convergence, perturbed guesses, the full-coordinate formulation (whose
-//! drift the checks must flag) and the four-phase style.
+//! drift the checks must flag) and the four-phase style (soft touchdowns).
 //!
 //! Reference values of the independent implementation (benches/casadi_crutch.py,
 //! CasADi + IPOPT, same spec, Hermite–Simpson, coordinate partitioning):
@@ -360,27 +360,60 @@ fn full_formulation_drift_is_flagged() {
     assert!(!r.checks.all_passed);
 }
 
-/// The four-phase style (keep-both impacts, double support ≥ 0.02 s) solves
-/// on a coarse mesh; its result is reported against the two-phase one.
+/// The four-phase style with soft touchdowns. Relaxed to a residual
+/// touchdown speed of 0.5 m/s it solves from the two-phase optimum: the
+/// first double support collapses onto its lower bound, the cost is above
+/// the two-phase optimum on the same mesh, no energy is lost at the strikes
+/// and the checks see soft touchdowns within the tolerance. The exact
+/// problem (tolerance 0, not solved yet; see the crate README) still ends
+/// with a status and its last iterate.
 #[test]
-fn four_phase_style_solves() {
+fn four_phase_style_relaxed_touchdown_solves() {
     let _serial = serial();
-    let opts = StyleOptions {
-        intervals: 20,
+    let n = 10;
+    let s = settings(TranscriptionKind::HermiteSimpson, vec![n]);
+    let base = StyleOptions {
+        intervals: n,
         ..Default::default()
     };
-    let r = solve(
-        &opts,
-        &FourPhase,
-        &settings(TranscriptionKind::HermiteSimpson, vec![20]),
+    let two = solve(&base, &TwoPhase, &s);
+    assert!(two.success());
+    let opts = StyleOptions {
+        touchdown_speed_tolerance_m_per_s: 0.5,
+        ..base.clone()
+    };
+    let mut gp = FourPhase.build(model(), &opts).unwrap();
+    FourPhase::guess_from_two_phase(&mut gp, &two.gait, &two.solution, 0.05);
+    let r = solve_gait(gp, &s).unwrap();
+    report("four-phase, touchdown tolerance 0.5 m/s", &r);
+    assert!(r.success(), "{:?}", r.status);
+    let t = &r.metrics.phase_durations_s;
+    assert_eq!(t.len(), 4);
+    assert!((t[1] - 0.02).abs() < 1e-6, "T2 = {}", t[1]);
+    assert!(
+        r.metrics.objective > 1.2 * two.metrics.objective,
+        "four-phase J = {}, two-phase J = {}",
+        r.metrics.objective,
+        two.metrics.objective
     );
-    report("four-phase", &r);
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&r.checks.impacts).unwrap()
-    );
-    assert_eq!(r.metrics.phase_durations_s.len(), 4);
     assert_eq!(r.checks.impacts.len(), 2);
+    for ic in &r.checks.impacts {
+        assert!(ic.soft_touchdown, "{}", ic.event);
+        assert!(ic.touchdown_speed_m_per_s <= 0.5 + 1e-6, "{ic:?}");
+        assert!(ic.energy_loss_j.abs() < 1e-6, "{ic:?}");
+        assert!(ic.post_velocity_mismatch < 1e-6, "{ic:?}");
+        assert!(ic.keep_both_cone_deg < 10.0, "{ic:?}");
+    }
+    for l in &r.metrics.impact_energy_loss_j {
+        assert!(l.abs() < 1e-6, "loss {l}");
+    }
+    let exact = FourPhase.build(model(), &base).unwrap();
+    let mut s1 = s.clone();
+    s1.nlp.max_iter = 200;
+    let e = solve_gait_from(exact, &s1, Some(&r.solution)).unwrap();
+    report("four-phase, exact touchdown", &e);
+    assert_eq!(e.solution.phases.len(), 4);
+    assert_eq!(e.checks.impacts.len(), 2);
 }
 
 #[test]

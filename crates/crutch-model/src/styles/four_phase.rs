@@ -2,16 +2,44 @@
 //!
 //! ```text
 //! ph1 stance on feet ──E1 crutch strike, keep both──▶ ph2 double support (T2 ≥ T_min)
-//!   ──lift-off of the feet (λ_F,y = 0, velocity continuous)──▶ ph3 swing on crutches
+//!   ──lift-off of the feet (λ_F = 0, velocity continuous)──▶ ph3 swing on crutches
 //!   ──E2 foot strike, keep both──▶ ph4 double support (T4 ≥ T_min)
-//!   ──lift-off of the crutches (λ_T,y = 0)──▶ periodicity
+//!   ──lift-off of the crutches (λ_T = 0)──▶ periodicity
 //! ```
 //!
-//! The keep-both impacts carry the validity constraints `Λ_F,y ≥ 0` and
-//! `Λ_T,y ≥ 0`. In the double-support phases the anchor contact defines
-//! `x, y` (partitioned) and the second contact is enforced at acceleration
-//! level, `C q̈ + Ċ q̇ = 0`, with its position and velocity invariants set by
-//! the keep-both impact (index-1 form; its drift is checked afterwards).
+//! # The strikes into double support
+//!
+//! A keep-both strike is consistent iff both normal impulses are ≥ 0
+//! (§4.1). They are linear in the striking contact's approach velocity `w`,
+//! and for this model the two have opposite signs for almost every
+//! approaching direction ([`crate::impact::keep_both_cone`]): at the
+//! two-phase optimum's strike poses the admissible cone is 0.06° wide at
+//! crutch strike and 1.65° at foot strike, a sliver of nearly horizontal,
+//! backward-sliding approaches; over the pose grid σ ∈ ±40°,
+//! φ ∈ [−40°, 20°], θ ∈ ±40° it is at most 13.8° (crutch strike) and 49°
+//! (foot strike) wide. So apart from that grazing sliver, the only keep-both
+//! consistent strike is a touchdown at rest, `w = 0`, with zero impulse.
+//! Stated with impulse variables and the validity inequalities
+//! ([`TouchdownKind::KeepBothImpact`]) the feasible set is that sliver,
+//! nearly without interior, and the interior-point method ends in
+//! `RestorationFailed`; the touchdown at rest ([`TouchdownKind::Soft`], the
+//! default: [`TransitionKind::SoftStrike`], `C_new q̇⁻ = 0`, velocity
+//! continuous) is regular. The post-checks report the cone width at the
+//! solution's strike poses.
+//!
+//! Measured (crate README, `examples/four_phase_study.rs`): with the touchdown
+//! relaxed to a residual contact speed of 0.5–1 m/s the four-phase problem
+//! solves (J = 1423 against 1039 for the two-phase gait, T2 on its lower
+//! bound); tightening the touchdown makes it ever more expensive and below
+//! 0.1 m/s no solution is found.
+//!
+//! In the double-support phases the anchor contact (the one that lifts off
+//! at the end) defines `x, y` (partitioned) and the second contact is
+//! enforced at acceleration level, `C q̈ + Ċ q̇ = 0`, with its position and
+//! velocity invariants set by the strike (index-1 form; its drift is
+//! checked afterwards). At the lift-off the whole force of the opening
+//! contact vanishes, and its unilateral and friction rows are windowed off
+//! the end point ([`super::parts::ReleaseWindow`]).
 
 use std::sync::Arc;
 
@@ -23,6 +51,7 @@ use super::{
     EventInfo, GaitProblem, GaitStyle, KeyPoses, PhaseInfo, StyleError, StyleOptions,
     add_contact_phase, layout_of, phase_guess_from_angles, piecewise_angles,
 };
+use crate::config::TouchdownKind;
 use crate::model::{Contact, CrutchModel, Phase};
 
 /// Four-phase swing-through gait with double support (keep-both impacts).
@@ -62,6 +91,8 @@ impl GaitStyle for FourPhase {
             } else {
                 (opts.intervals, opts.bounds.single_support_s)
             };
+            // the anchor of a double support lifts off at its end
+            let lifts_off = double.then(|| ph.contacts()[0]);
             idx.push(add_contact_phase(
                 &mut pb,
                 &model,
@@ -71,6 +102,7 @@ impl GaitStyle for FourPhase {
                 dur,
                 &opts.bounds,
                 opts.clearance_relaxation_m,
+                lifts_off,
             )?);
         }
         let ctx = super::parts::Ctx {
@@ -80,16 +112,24 @@ impl GaitStyle for FourPhase {
             impulse_friction: opts.impulse_friction,
             mu: model.params.friction_coefficient,
             shift_stride: shift,
+            touchdown_speed_tolerance: opts.touchdown_speed_tolerance_m_per_s,
+        };
+        let strike = |new, old| match opts.touchdown {
+            TouchdownKind::Soft => TransitionKind::SoftStrike { new, old },
+            TouchdownKind::KeepBothImpact => TransitionKind::StrikeKeepBoth { new, old },
+        };
+        let (e1_name, e2_name) = match opts.touchdown {
+            TouchdownKind::Soft => ("E1 crutch touchdown (soft)", "E2 foot touchdown (soft)"),
+            TouchdownKind::KeepBothImpact => {
+                ("E1 crutch strike (keep both)", "E2 foot strike (keep both)")
+            }
         };
         let transitions = [
             (
-                "E1 crutch strike (keep both)",
+                e1_name,
                 0,
                 1,
-                TransitionKind::StrikeKeepBoth {
-                    new: Contact::Tip,
-                    old: Contact::Foot,
-                },
+                strike(Contact::Tip, Contact::Foot),
                 FloorPoint::L1,
                 false,
             ),
@@ -102,13 +142,10 @@ impl GaitStyle for FourPhase {
                 false,
             ),
             (
-                "E2 foot strike (keep both)",
+                e2_name,
                 2,
                 3,
-                TransitionKind::StrikeKeepBoth {
-                    new: Contact::Foot,
-                    old: Contact::Tip,
-                },
+                strike(Contact::Foot, Contact::Tip),
                 FloorPoint::Stride,
                 false,
             ),
@@ -156,9 +193,23 @@ impl GaitStyle for FourPhase {
                     new,
                     old,
                     release: false,
+                    soft: false,
                 });
                 event_variables.resize(e + 1, None);
                 event_variables[e] = Some(vec![-0.02 * mg, 0.07 * mg, 0.0, 0.01 * mg]);
+            } else if let TransitionKind::SoftStrike { new, old } = kind {
+                let e = pb.add_event(ev);
+                strikes.push(EventInfo {
+                    name: name.into(),
+                    index: e,
+                    pre_phase: idx[a],
+                    post_phase: idx[b],
+                    new,
+                    old,
+                    release: false,
+                    soft: true,
+                });
+                event_variables.resize(e + 1, None);
             } else {
                 let e = pb.add_event(ev);
                 event_variables.resize(e + 1, None);
@@ -187,7 +238,8 @@ impl GaitStyle for FourPhase {
         event_variables.resize(pb.events().len(), None);
         let guess = ProblemGuess {
             phases: guesses,
-            parameters: Some(vec![l1, l2, t1, t3]),
+            // L1, L2, then the duration copies of ph1..ph4 (clearance, release windows)
+            parameters: Some(vec![l1, l2, t1, t2, t3, t2]),
             event_variables,
         };
         let phases = seq
@@ -269,8 +321,12 @@ impl FourPhase {
         let (g2, imp1) = hold(0, &gp4.phases[1].layout, Contact::Tip, Contact::Foot);
         let (g4, imp2) = hold(1, &gp4.phases[3].layout, Contact::Foot, Contact::Tip);
         gp4.guess.phases = vec![copy(0), g2, copy(1), g4];
-        gp4.guess.parameters = Some(p);
+        // two-phase p = [L1, L2, T1, T3]; four-phase p = [L1, L2, T1, T2, T3, T4]
+        gp4.guess.parameters = Some(vec![p[0], p[1], p[2], t_double, p[3], t_double]);
         for (e, imp) in gp4.strikes.iter().zip([imp1, imp2]) {
+            if e.soft {
+                continue;
+            }
             if let Some(slot) = gp4.guess.event_variables.get_mut(e.index) {
                 *slot = Some(imp);
             }

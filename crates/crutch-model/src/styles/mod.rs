@@ -89,6 +89,12 @@ pub struct StyleOptions {
     pub prescribed_speed_m_per_s: Option<f64>,
     /// Prescribed stride L1 + L2 [m].
     pub prescribed_stride_m: Option<f64>,
+    /// Four-phase style: how double support is entered at the strikes.
+    pub touchdown: crate::config::TouchdownKind,
+    /// Four-phase soft touchdowns: allowed residual velocity of the
+    /// touching-down contact, per component [m/s] (0: exact; see
+    /// [`parts::TransitionOptions::touchdown_speed_tolerance`]).
+    pub touchdown_speed_tolerance_m_per_s: f64,
     /// Impose the impulse friction cone |Λx| ≤ μ Λy at the strikes (spec §4.3).
     pub impulse_friction: bool,
     /// Optional τ continuity across the cycle τ1(0) = τ_last(T) (spec §5.7; off).
@@ -125,6 +131,8 @@ impl Default for StyleOptions {
             bounds: Bounds::default(),
             prescribed_speed_m_per_s: None,
             prescribed_stride_m: None,
+            touchdown: crate::config::TouchdownKind::Soft,
+            touchdown_speed_tolerance_m_per_s: 0.0,
             impulse_friction: true,
             tau_periodic: false,
             clearance_relaxation_m: 0.0,
@@ -167,6 +175,15 @@ impl StyleOptions {
                 "clearance_relaxation_m",
                 self.clearance_relaxation_m,
                 "a non-negative length in m",
+            );
+        }
+        if !(self.touchdown_speed_tolerance_m_per_s.is_finite()
+            && self.touchdown_speed_tolerance_m_per_s >= 0.0)
+        {
+            return bad(
+                "touchdown_speed_tolerance_m_per_s",
+                self.touchdown_speed_tolerance_m_per_s,
+                "a non-negative speed in m/s",
             );
         }
         if !(self.cost_scale.is_finite() && self.cost_scale > 0.0) {
@@ -255,6 +272,9 @@ pub struct EventInfo {
     pub old: Contact,
     /// True if the problem hard-codes the release candidate.
     pub release: bool,
+    /// True for an impact-free touchdown at rest
+    /// ([`parts::TransitionKind::SoftStrike`]).
+    pub soft: bool,
 }
 
 /// A built gait problem.
@@ -304,6 +324,11 @@ fn deg(v: [f64; 2]) -> (f64, f64) {
 /// algebraics (accelerations, λ), dynamics, equations of motion, friction
 /// cones, kinematic bounds, clearance of the swinging contact, integrands
 /// `[∫τ², ∫τ(σ̇ − φ̇)]` and outputs. Returns the phase index.
+///
+/// `lifts_off`: the contact of `layout` that opens when the phase ends (a
+/// double support ending in a lift-off event, which imposes `λ = 0` at the
+/// end point); its unilateral and friction rows then hold on all points
+/// but the last ([`parts::ReleaseWindow`]).
 #[allow(clippy::too_many_arguments)]
 pub fn add_contact_phase(
     problem: &mut Problem,
@@ -314,10 +339,13 @@ pub fn add_contact_phase(
     duration: [f64; 2],
     bounds: &Bounds,
     clearance_relaxation_m: f64,
+    lifts_off: Option<Contact>,
 ) -> Result<usize, StyleError> {
     let bounds_relax = clearance_relaxation_m;
-    // a copy of the duration as a static parameter, for interior-only clearance
-    let clearance_duration_param = if layout.swinging().is_some() {
+    let releasing = lifts_off.and_then(|c| layout.contacts.iter().position(|&k| k == c));
+    // a copy of the duration as a static parameter, for interior-only
+    // clearance and for the end-of-phase window of a lifting contact
+    let clearance_duration_param = if layout.swinging().is_some() || releasing.is_some() {
         let k = problem.add_parameter(
             Variable::new(format!("T {name} (copy)"))
                 .bounds(duration[0], duration[1])
@@ -387,7 +415,7 @@ pub fn add_contact_phase(
     for n in ["sigmadd", "phidd", "thetadd"] {
         ph.add_algebraic(Variable::new(n).bounds(-acc_bound, acc_bound).nominal(10.0));
     }
-    for c in &layout.contacts {
+    for (ci, c) in layout.contacts.iter().enumerate() {
         let tag = match c {
             Contact::Tip => "T",
             Contact::Foot => "F",
@@ -399,9 +427,16 @@ pub fn add_contact_phase(
                 .bounds(xl * mg, xh * mg)
                 .nominal(mg * 0.2),
         );
+        // a releasing contact's λy ≥ 0 is a windowed path row instead (see
+        // parts::ReleaseWindow), its variable bound only keeps it finite
+        let y_lo = if releasing == Some(ci) {
+            -yh * mg
+        } else {
+            yl * mg
+        };
         ph.add_algebraic(
             Variable::new(format!("lambda_{tag}y"))
-                .bounds(yl * mg, yh * mg)
+                .bounds(y_lo, yh * mg)
                 .nominal(mg),
         );
     }
@@ -417,16 +452,27 @@ pub fn add_contact_phase(
     let nominal = eom.nominal();
     ph.add_scaled_path_constraint("eom", eom, vec![0.0; n_eom], vec![0.0; n_eom], nominal);
     let nc = layout.contacts.len();
+    let release = match (releasing, clearance_duration_param) {
+        (Some(contact), Some(param)) => Some(parts::ReleaseWindow {
+            contact,
+            param,
+            offset: 0.05 * mg,
+            normal_lower: bounds.lambda_y_body_weights[0] * mg,
+        }),
+        _ => None,
+    };
+    let nf = FrictionCone::rows(nc, release);
     ph.add_scaled_path_constraint(
         "friction",
         FrictionCone {
             mu: model.params.friction_coefficient,
             contacts: nc,
             offset: layout.num_accels(),
+            release,
         },
-        vec![f64::NEG_INFINITY; 2 * nc],
-        vec![0.0; 2 * nc],
-        vec![mg; 2 * nc],
+        vec![f64::NEG_INFINITY; nf],
+        vec![0.0; nf],
+        vec![mg; nf],
     );
     let (h_lo, h_hi) = deg(bounds.hip_flexion_deg);
     let (sh_lo, sh_hi) = deg(bounds.shoulder_flexion_deg);

@@ -249,7 +249,10 @@ impl PhaseFunction for Eom {
     }
 }
 
-/// Friction cone per contact: `λx − μ λy ≤ 0`, `−λx − μ λy ≤ 0`.
+/// Friction cone per contact: `λx − μ λy ≤ 0`, `−λx − μ λy ≤ 0`; with a
+/// [`ReleaseWindow`] also the normal force `−λy ≤ 0` of the releasing
+/// contact (whose variable bound is then relaxed), all three windowed at
+/// the end point.
 pub struct FrictionCone {
     /// μ.
     pub mu: f64,
@@ -257,11 +260,41 @@ pub struct FrictionCone {
     pub contacts: usize,
     /// Offset of λ in z.
     pub offset: usize,
+    /// End-of-phase window of a contact that lifts off at the end.
+    pub release: Option<ReleaseWindow>,
+}
+
+/// End-of-phase window of a contact that lifts off when its phase ends
+/// (the lift-off event imposes `λ = 0` there): its friction-cone rows and
+/// its normal-force row `−λy ≤ 0` get the offset `offset · exp(−((1 − u)/ε)²)`
+/// (u = t/T from the duration copy `p[param]`, ε = [`ENDPOINT_WINDOW`]),
+/// so they hold on every point but the last one. Without it the end point
+/// has `λ = 0` as an equality with `λy ≥ 0` and both cone rows active: an
+/// empty interior (MFCQ fails) on which an interior-point method stalls.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReleaseWindow {
+    /// Index of the releasing contact in the layout's contacts.
+    pub contact: usize,
+    /// Index in `p` of the copy of the phase duration [s].
+    pub param: usize,
+    /// Offset at the end point [N].
+    pub offset: f64,
+    /// Lower bound of the releasing contact's normal force on the other
+    /// points [N] (the `lambda_y_body_weights` lower bound, 0 by default).
+    pub normal_lower: f64,
+}
+
+impl FrictionCone {
+    /// Number of rows: 2 per contact, plus the windowed normal-force row of
+    /// a releasing contact.
+    pub fn rows(contacts: usize, release: Option<ReleaseWindow>) -> usize {
+        2 * contacts + usize::from(release.is_some())
+    }
 }
 
 impl PhaseFunction for FrictionCone {
     fn num_outputs(&self) -> usize {
-        2 * self.contacts
+        Self::rows(self.contacts, self.release)
     }
     fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
         for c in 0..self.contacts {
@@ -269,6 +302,14 @@ impl PhaseFunction for FrictionCone {
             let ly = a.z[self.offset + 2 * c + 1];
             out[2 * c] = lx - ly * self.mu;
             out[2 * c + 1] = -lx - ly * self.mu;
+            if let Some(r) = self.release.filter(|r| r.contact == c) {
+                // phases start at t = 0, so u = t / T
+                let v = -(a.t / a.p[r.param]) + 1.0;
+                let off = (-(v * v) / (ENDPOINT_WINDOW * ENDPOINT_WINDOW)).exp() * r.offset;
+                out[2 * c] -= off;
+                out[2 * c + 1] -= off;
+                out[2 * self.contacts] = -ly + r.normal_lower - off;
+            }
         }
     }
 }
@@ -441,8 +482,27 @@ pub enum TransitionKind {
         /// Kept contact.
         old: Contact,
     },
-    /// Velocity-continuous lift-off of `old` (end of double support):
-    /// `λ_old,y = 0` at the end of the pre phase.
+    /// Impact-free touchdown of `new` keeping `old` closed (into double
+    /// support): the striking contact arrives at rest, `C_new q̇⁻ = 0`, the
+    /// velocity is continuous and no impulse acts. This is the keep-both
+    /// candidate of §4.1 restricted to a vanishing approach velocity. For
+    /// this model the keep-both admissible approach cone
+    /// ([`crate::impact::keep_both_cone`]) is empty or a sliver of a few
+    /// degrees, so this is nearly the whole set of keep-both consistent
+    /// strikes, and it is regular where the
+    /// [`TransitionKind::StrikeKeepBoth`] statement is not (its feasible
+    /// set has almost no interior).
+    SoftStrike {
+        /// Touching-down contact.
+        new: Contact,
+        /// Kept contact.
+        old: Contact,
+    },
+    /// Velocity-continuous lift-off of `old` (end of double support): the
+    /// whole contact force vanishes at the end of the pre phase,
+    /// `λ_old = (0, 0)` (with the friction cone, `λ_old,y → 0` forces
+    /// `λ_old,x → 0`; imposing both keeps the statement regular, see
+    /// [`ReleaseWindow`]).
     LiftOff {
         /// The contact that opens.
         old: Contact,
@@ -459,6 +519,12 @@ pub struct TransitionOptions {
     /// Shift of x from pre to post (`L1 + L2` when the event closes the
     /// cycle) in the full formulation; partitioned phases shift implicitly.
     pub shift_stride: bool,
+    /// Soft strikes: each component of the touching-down contact's
+    /// velocity `C_new q̇⁻` may be up to this large [m/s] (0: at rest, the
+    /// exact statement). A positive value is a relaxation for continuation
+    /// studies: the residual velocity is dropped without an impulse, which
+    /// the drift post-check then reports.
+    pub touchdown_speed_tolerance: f64,
 }
 
 /// An event between the end of phase `pre` and the start of phase `post`
@@ -467,10 +533,12 @@ pub struct TransitionOptions {
 /// Outputs (in this order; bounds from [`Transition::bounds`]):
 /// 1. strikes: `r_new(q⁻) − (X_new, 0)` (2);
 /// 2. position continuity: angles (3, partitioned post) or `q⁺ = q⁻ − shift` (5, full post);
-/// 3. strikes: `M(q)(q̇⁺ − q̇⁻) − Σ Cᵢᵀ Λᵢ` (5); lift-off: `q̇⁺ − q̇⁻` (5, full) or rates (3);
-/// 4. `C_i q̇⁺ = 0` for every post contact not implied by the post layout (2 each);
-/// 5. strikes: approach `(C_new q̇⁻)_y ≤ 0` (1);
-/// 6. release: old contact separates `(C_old q̇⁺)_y ≥ 0` (1); lift-off: `λ_old,y⁻ = 0` (1);
+/// 3. impacts: `M(q)(q̇⁺ − q̇⁻) − Σ Cᵢᵀ Λᵢ` (5); soft strike and lift-off:
+///    `q̇⁺ − q̇⁻` (5, full) or rates (3);
+/// 4. `C_i q̇⁺ = 0` for every post contact not implied by the post layout (2 each;
+///    soft strike: the new contact only, the touchdown-at-rest condition);
+/// 5. impacts: approach `(C_new q̇⁻)_y ≤ 0` (1);
+/// 6. release: old contact separates `(C_old q̇⁺)_y ≥ 0` (1); lift-off: `λ_old⁻ = 0` (2);
 /// 7. optional impulse friction cone (2 per post contact).
 pub struct Transition {
     /// Context.
@@ -493,11 +561,16 @@ impl Transition {
         match self.kind {
             TransitionKind::StrikeRelease { new, .. } => vec![new],
             TransitionKind::StrikeKeepBoth { new, old } => vec![new, old],
-            TransitionKind::LiftOff { .. } => vec![],
+            TransitionKind::SoftStrike { .. } | TransitionKind::LiftOff { .. } => vec![],
         }
     }
 
     fn post_velocity_constraints(&self) -> Vec<Contact> {
+        if let TransitionKind::SoftStrike { new, .. } = self.kind {
+            // the touchdown condition; the kept contact's invariant comes
+            // with the pre phase (partitioned: exact; full: drifted)
+            return vec![new];
+        }
         let contacts = &self.post.contacts;
         match self.post.formulation {
             Formulation::Partitioned => match self.kind {
@@ -511,8 +584,17 @@ impl Transition {
         }
     }
 
+    /// A contact touches down (position condition on the new contact).
     fn is_strike(&self) -> bool {
         !matches!(self.kind, TransitionKind::LiftOff { .. })
+    }
+
+    /// An impulsive strike (momentum rows instead of velocity continuity).
+    fn is_impact(&self) -> bool {
+        matches!(
+            self.kind,
+            TransitionKind::StrikeRelease { .. } | TransitionKind::StrikeKeepBoth { .. }
+        )
     }
 
     fn n_pos(&self) -> usize {
@@ -523,7 +605,7 @@ impl Transition {
     }
 
     fn n_vel(&self) -> usize {
-        if self.is_strike() { 5 } else { self.n_pos() }
+        if self.is_impact() { 5 } else { self.n_pos() }
     }
 
     /// `(lower, upper)` of the outputs.
@@ -539,7 +621,13 @@ impl Transition {
         }
         eq(self.n_pos(), &mut lo, &mut up);
         eq(self.n_vel(), &mut lo, &mut up);
-        eq(2 * self.post_velocity_constraints().len(), &mut lo, &mut up);
+        if let TransitionKind::SoftStrike { .. } = self.kind {
+            let t = self.opts.touchdown_speed_tolerance;
+            lo.extend([-t; 2]);
+            up.extend([t; 2]);
+        } else {
+            eq(2 * self.post_velocity_constraints().len(), &mut lo, &mut up);
+        }
         match self.kind {
             TransitionKind::StrikeRelease { .. } => {
                 lo.push(f64::NEG_INFINITY);
@@ -551,7 +639,8 @@ impl Transition {
                 lo.push(f64::NEG_INFINITY);
                 up.push(0.0);
             }
-            TransitionKind::LiftOff { .. } => eq(1, &mut lo, &mut up),
+            TransitionKind::SoftStrike { .. } => {}
+            TransitionKind::LiftOff { .. } => eq(2, &mut lo, &mut up),
         }
         if self.opts.impulse_friction {
             let n = 2 * self.impulse_contacts().len();
@@ -569,7 +658,7 @@ impl Transition {
             n.extend([1.0, 1.0]);
         }
         n.extend(std::iter::repeat_n(1.0, self.n_pos()));
-        let mom = if self.is_strike() { d.m } else { 1.0 };
+        let mom = if self.is_impact() { d.m } else { 1.0 };
         n.extend(std::iter::repeat_n(mom, self.n_vel()));
         n.extend(std::iter::repeat_n(
             1.0,
@@ -578,7 +667,8 @@ impl Transition {
         match self.kind {
             TransitionKind::StrikeRelease { .. } => n.extend([1.0, 1.0]),
             TransitionKind::StrikeKeepBoth { .. } => n.push(1.0),
-            TransitionKind::LiftOff { .. } => n.push(d.m * d.g),
+            TransitionKind::SoftStrike { .. } => {}
+            TransitionKind::LiftOff { .. } => n.extend([d.m * d.g; 2]),
         }
         if self.opts.impulse_friction {
             n.extend(std::iter::repeat_n(d.m, 2 * self.impulse_contacts().len()));
@@ -602,7 +692,8 @@ impl BoundaryFunction for Transition {
             o += 1;
         };
         if let TransitionKind::StrikeRelease { new, .. }
-        | TransitionKind::StrikeKeepBoth { new, .. } = self.kind
+        | TransitionKind::StrikeKeepBoth { new, .. }
+        | TransitionKind::SoftStrike { new, .. } = self.kind
         {
             let r = m.contact_point(new, &qm);
             put(r[0] - self.new_floor.x(a.p), out);
@@ -629,7 +720,7 @@ impl BoundaryFunction for Transition {
             }
         }
         let imp = self.impulse_contacts();
-        if self.is_strike() {
+        if self.is_impact() {
             let mm = m.mass_matrix(&qm);
             let mut r = [D::zero(); 5];
             for i in 0..5 {
@@ -677,6 +768,7 @@ impl BoundaryFunction for Transition {
             TransitionKind::StrikeKeepBoth { new, .. } => {
                 put(m.contact_velocity(new, &qm, &vm)[1], out);
             }
+            TransitionKind::SoftStrike { .. } => {}
             TransitionKind::LiftOff { old } => {
                 let idx = self
                     .pre
@@ -684,6 +776,7 @@ impl BoundaryFunction for Transition {
                     .iter()
                     .position(|&c| c == old)
                     .unwrap_or(0);
+                put(self.pre.lambdas(pre.z)[2 * idx], out);
                 put(self.pre.lambdas(pre.z)[2 * idx + 1], out);
             }
         }

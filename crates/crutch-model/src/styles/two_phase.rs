@@ -132,6 +132,7 @@ impl GaitStyle for TwoPhase {
             ss,
             &opts.bounds,
             opts.clearance_relaxation_m,
+            None,
         )?;
         let i3 = add_contact_phase(
             &mut pb,
@@ -142,6 +143,7 @@ impl GaitStyle for TwoPhase {
             ss,
             &opts.bounds,
             opts.clearance_relaxation_m,
+            None,
         )?;
         let ctx = super::parts::Ctx {
             model: model.clone(),
@@ -150,6 +152,7 @@ impl GaitStyle for TwoPhase {
             impulse_friction: opts.impulse_friction,
             mu: model.params.friction_coefficient,
             shift_stride: shift,
+            touchdown_speed_tolerance: 0.0,
         };
         let e1 = Transition {
             ctx: ctx.clone(),
@@ -248,6 +251,7 @@ impl GaitStyle for TwoPhase {
                     new: Contact::Tip,
                     old: Contact::Foot,
                     release: true,
+                    soft: false,
                 },
                 EventInfo {
                     name: "E2 foot strike".into(),
@@ -257,6 +261,7 @@ impl GaitStyle for TwoPhase {
                     new: Contact::Foot,
                     old: Contact::Tip,
                     release: true,
+                    soft: false,
                 },
             ],
             cost_scale: opts.cost_scale,
