@@ -337,6 +337,98 @@ impl CrutchModel {
         a
     }
 
+    /// The closed four-bar of double support (feet at `foot`, crutch tips
+    /// at `tip` [m]) from the leg angle θ [rad]: the 1-DoF minimal
+    /// coordinate of the double-support phases. The hip is at
+    /// `foot − l3 e(θ)`, the shoulder at the intersection of the circles of
+    /// radius `l2s` about the hip and `l1` about the tip, on the side
+    /// `mode = ±1` of the hip → tip line (the assembly mode: +1 when the
+    /// tips are ahead of the feet, −1 when behind; it cannot change without
+    /// passing the singular pose where trunk and crutch are collinear).
+    ///
+    /// Returns `(q, h²)`, with `h` [m] the distance of the shoulder from the
+    /// hip → tip line: `h² > 0` for a regular pose; `h² < 0` means the
+    /// four-bar cannot close at this θ, and then `q` is NaN.
+    pub fn four_bar_pose<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        theta: D,
+        foot: [D; 2],
+        tip: [D; 2],
+        mode: f64,
+    ) -> ([D; 5], D) {
+        let d = &self.derived;
+        let hip = [foot[0] - theta.sin() * d.l3, foot[1] + theta.cos() * d.l3];
+        let dv = [tip[0] - hip[0], tip[1] - hip[1]];
+        let dd2 = dv[0] * dv[0] + dv[1] * dv[1];
+        let dd = dd2.sqrt();
+        let a = (dd2 + d.l2s * d.l2s - d.l1 * d.l1) / (dd * 2.0);
+        let h2 = -(a * a) + d.l2s * d.l2s;
+        let h = h2.sqrt();
+        let u = [dv[0] / dd, dv[1] / dd];
+        let sh = [
+            hip[0] + u[0] * a - u[1] * h * mode,
+            hip[1] + u[1] * a + u[0] * h * mode,
+        ];
+        // S − Hp = l2s (−sin φ, cos φ); T − S = l1 (sin σ, −cos σ)
+        let phi = (-(sh[0] - hip[0])).atan2(sh[1] - hip[1]);
+        let sigma = (tip[0] - sh[0]).atan2(-(tip[1] - sh[1]));
+        let q = [
+            sh[0] + sigma.sin() * d.d1s,
+            sh[1] - sigma.cos() * d.d1s,
+            sigma,
+            phi,
+            theta,
+        ];
+        (q, h2)
+    }
+
+    /// Velocity of the closed four-bar from the leg rate θ̇: solves
+    /// `[C_F; C_T] q̇ = 0` for `(ẋ, ẏ, σ̇, φ̇)` with `q̇₅ = θ̇`. NaN if the
+    /// closure Jacobian is singular.
+    pub fn four_bar_velocity<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        q: &[D; 5],
+        thetad: D,
+    ) -> [D; 5] {
+        self.four_bar_solve(q, [D::zero(); 4], thetad)
+    }
+
+    /// Acceleration of the closed four-bar from θ̈: solves
+    /// `[C_F; C_T] q̈ + [Ċ_F q̇; Ċ_T q̇] = 0` with `q̈₅ = θ̈`.
+    pub fn four_bar_acceleration<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        q: &[D; 5],
+        v: &[D; 5],
+        thetadd: D,
+    ) -> [D; 5] {
+        let bf = self.contact_bias(Contact::Foot, q, v);
+        let bt = self.contact_bias(Contact::Tip, q, v);
+        self.four_bar_solve(q, [bf[0], bf[1], bt[0], bt[1]], thetadd)
+    }
+
+    /// `[C_F; C_T]` restricted to (x, y, σ, φ) times the unknowns equals
+    /// `−bias − C_θ w`; returns the full vector with entry 5 = `w`.
+    fn four_bar_solve<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        q: &[D; 5],
+        bias: [D; 4],
+        w: D,
+    ) -> [D; 5] {
+        let cf = self.contact_jacobian(Contact::Foot, q);
+        let ct = self.contact_jacobian(Contact::Tip, q);
+        let rows = [cf[0], cf[1], ct[0], ct[1]];
+        let mut a = [D::zero(); 16];
+        let mut b = [D::zero(); 4];
+        for (r, row) in rows.iter().enumerate() {
+            a[r * 4..r * 4 + 4].copy_from_slice(&row[..4]);
+            b[r] = -(bias[r] + row[4] * w);
+        }
+        match solve_dense(4, &mut a, &mut b) {
+            Some(()) => [b[0], b[1], b[2], b[3], w],
+            None => [D::from(f64::NAN); 5],
+        }
+    }
+
     /// Stick-figure points at `q` [m].
     pub fn points(&self, q: &[f64; 5]) -> SegmentPoints {
         let d = &self.derived;

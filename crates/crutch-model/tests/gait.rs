@@ -360,15 +360,85 @@ fn full_formulation_drift_is_flagged() {
     assert!(!r.checks.all_passed);
 }
 
-/// The four-phase style with soft touchdowns. Relaxed to a residual
-/// touchdown speed of 0.5 m/s it solves from the two-phase optimum: the
-/// first double support collapses onto its lower bound, the cost is above
-/// the two-phase optimum on the same mesh, no energy is lost at the strikes
-/// and the checks see soft touchdowns within the tolerance. The exact
-/// problem (tolerance 0, not solved yet; see the crate README) still ends
-/// with a status and its last iterate.
+/// Each double support alone (four-bar minimal coordinates, L1, L2 from
+/// the two-phase optimum, free initial state) ends in a lift-off: `Success`,
+/// the opening contact's force is zero at the end, the other contact pushes
+/// at every point, and both contacts stay on their floor points at every
+/// point (the closure holds by construction).
 #[test]
-fn four_phase_style_relaxed_touchdown_solves() {
+fn double_supports_alone_end_in_lift_off() {
+    use crutch_model::model::Phase;
+    use crutch_model::styles::four_phase::{DoubleSupportGuess, double_support_alone};
+    let _serial = serial();
+    let md = model();
+    let (l1, l2) = (0.465, 0.2);
+    let s = settings(TranscriptionKind::HermiteSimpson, vec![10]);
+    let opts = ocp_core::SolveOptions {
+        transcription: s.transcription,
+        nlp: s.nlp.clone(),
+    };
+    for (phase, th, thd, floors) in [
+        // floors in the order of the layout's contacts
+        (Phase::DoubleSupport1, -5.0f64, -2.0, [0.0, l1]),
+        (Phase::DoubleSupport2, 5.0, 0.5, [l1, l1 + l2]),
+    ] {
+        let (pb, guess) = double_support_alone(
+            &md,
+            &Default::default(),
+            phase,
+            l1,
+            l2,
+            10,
+            1.0,
+            DoubleSupportGuess {
+                theta_end_rad: th.to_radians(),
+                thetad_rad_per_s: thd,
+                duration_s: 0.15,
+            },
+        )
+        .unwrap();
+        let sol = pb.solve(&ocp_core::Guess::Given(guess), &opts).unwrap();
+        println!(
+            "{phase:?} alone: {:?}, T = {:.3} s, ∫τ² = {:.3}",
+            sol.status, sol.phases[0].duration, sol.phases[0].integrals[0]
+        );
+        assert!(sol.status.is_success(), "{phase:?}: {:?}", sol.status);
+        let layout = crutch_model::styles::layout_of(phase, Formulation::Partitioned);
+        let ph = &sol.phases[0];
+        let p = [l1, l2, ph.duration];
+        let na = layout.num_accels();
+        let last = ph.tau.len() - 1;
+        // opening contact = contacts[0]: zero force at the end
+        let z_end = &ph.algebraics[last];
+        assert!(
+            z_end[na].abs() < 1e-6 && z_end[na + 1].abs() < 1e-6,
+            "{z_end:?}"
+        );
+        for (k, (x, z)) in ph.states.iter().zip(&ph.algebraics).enumerate() {
+            let (q, v) = layout.q_v(&md, x, &p);
+            for (ci, &c) in layout.contacts.iter().enumerate() {
+                let r = md.contact_point(c, &q);
+                let cv = md.contact_velocity(c, &q, &v);
+                assert!(
+                    (r[0] - floors[ci]).abs() < 1e-12 && r[1].abs() < 1e-12,
+                    "{phase:?} point {k}: {c:?} at {r:?}"
+                );
+                assert!(cv[0].abs() < 1e-10 && cv[1].abs() < 1e-10, "{cv:?}");
+                if ci == 1 {
+                    assert!(z[na + 3] >= -1e-6, "point {k}: λy = {}", z[na + 3]);
+                }
+            }
+        }
+    }
+}
+
+/// The four-phase style (soft touchdowns, four-bar double supports), started
+/// from the two-phase optimum: the exact problem is not solved yet (see the
+/// crate README), but the solve ends with a status and its last iterate,
+/// the strikes are checked as soft touchdowns, and the double supports keep
+/// both contacts closed exactly even at that iterate.
+#[test]
+fn four_phase_style_reports_status_and_closed_double_supports() {
     let _serial = serial();
     let n = 10;
     let s = settings(TranscriptionKind::HermiteSimpson, vec![n]);
@@ -378,42 +448,32 @@ fn four_phase_style_relaxed_touchdown_solves() {
     };
     let two = solve(&base, &TwoPhase, &s);
     assert!(two.success());
-    let opts = StyleOptions {
-        touchdown_speed_tolerance_m_per_s: 0.5,
-        ..base.clone()
-    };
-    let mut gp = FourPhase.build(model(), &opts).unwrap();
+    let mut gp = FourPhase.build(model(), &base).unwrap();
     FourPhase::guess_from_two_phase(&mut gp, &two.gait, &two.solution, 0.05);
     let r = solve_gait(gp, &s).unwrap();
-    report("four-phase, touchdown tolerance 0.5 m/s", &r);
-    assert!(r.success(), "{:?}", r.status);
-    let t = &r.metrics.phase_durations_s;
-    assert_eq!(t.len(), 4);
-    assert!((t[1] - 0.02).abs() < 1e-6, "T2 = {}", t[1]);
-    assert!(
-        r.metrics.objective > 1.2 * two.metrics.objective,
-        "four-phase J = {}, two-phase J = {}",
-        r.metrics.objective,
-        two.metrics.objective
-    );
+    report("four-phase", &r);
+    assert_eq!(r.solution.phases.len(), 4);
     assert_eq!(r.checks.impacts.len(), 2);
-    for ic in &r.checks.impacts {
-        assert!(ic.soft_touchdown, "{}", ic.event);
-        assert!(ic.touchdown_speed_m_per_s <= 0.5 + 1e-6, "{ic:?}");
-        assert!(ic.energy_loss_j.abs() < 1e-6, "{ic:?}");
-        assert!(ic.post_velocity_mismatch < 1e-6, "{ic:?}");
-        assert!(ic.keep_both_cone_deg < 10.0, "{ic:?}");
+    assert!(r.checks.impacts.iter().all(|i| i.soft_touchdown));
+    for d in r
+        .checks
+        .drift
+        .iter()
+        .filter(|d| d.phase.starts_with("double support"))
+    {
+        assert!(
+            d.max_position_m < 1e-9 && d.max_velocity_m_per_s < 1e-9,
+            "{d:?}"
+        );
     }
-    for l in &r.metrics.impact_energy_loss_j {
-        assert!(l.abs() < 1e-6, "loss {l}");
-    }
-    let exact = FourPhase.build(model(), &base).unwrap();
-    let mut s1 = s.clone();
-    s1.nlp.max_iter = 200;
-    let e = solve_gait_from(exact, &s1, Some(&r.solution)).unwrap();
-    report("four-phase, exact touchdown", &e);
-    assert_eq!(e.solution.phases.len(), 4);
-    assert_eq!(e.checks.impacts.len(), 2);
+    assert_eq!(
+        r.checks
+            .drift
+            .iter()
+            .filter(|d| d.phase.starts_with("double support"))
+            .count(),
+        4
+    );
 }
 
 #[test]

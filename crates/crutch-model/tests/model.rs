@@ -354,3 +354,59 @@ fn planar_moment_maps_are_r_and_hip_map() {
     close("k", &k, &md.coriolis(&Q, &V), 1e-12);
     close("g", &g, &md.gravity(&Q), 1e-12);
 }
+
+/// The closed four-bar of double support in minimal coordinates: the pose
+/// from θ reproduces the Newton-solved closed poses of both double
+/// supports (both assembly modes), the velocity keeps both contacts at
+/// rest, the acceleration is the time derivative of the velocity along a
+/// trajectory, and the dual-number derivative of the pose equals a central
+/// difference.
+#[test]
+fn four_bar_minimal_coordinates() {
+    use num_dual::Dual64;
+    let md = model();
+    // ph2: feet at 0, tips ahead at 1.0 (mode +1); ph4: tips at 1.0, feet at 2.0 (mode −1)
+    let b = md
+        .double_contact_pose(-0.15, 0.0, 1.0, Contact::Foot, [0.35, -0.4])
+        .unwrap();
+    let a = md
+        .double_contact_pose(-0.05, 2.0, 1.0, Contact::Tip, [-0.35, 0.45])
+        .unwrap();
+    for (q0, foot, tip, mode) in [(b, 0.0, 1.0, 1.0), (a, 2.0, 1.0, -1.0)] {
+        let (q, h2) = md.four_bar_pose(q0[4], [foot, 0.0], [tip, 0.0], mode);
+        assert!(h2 > 0.0);
+        close("four-bar pose", &q, &q0, 1e-10);
+        // the other assembly mode is a different pose
+        let (q_other, _) = md.four_bar_pose(q0[4], [foot, 0.0], [tip, 0.0], -mode);
+        assert!((q_other[3] - q0[3]).abs() > 1e-3);
+        let thd = 0.7;
+        let v = md.four_bar_velocity(&q, thd);
+        assert_eq!(v[4], thd);
+        for c in [Contact::Foot, Contact::Tip] {
+            let cv = md.contact_velocity(c, &q, &v);
+            assert!(cv[0].abs() < 1e-12 && cv[1].abs() < 1e-12, "{c:?} {cv:?}");
+        }
+        // acceleration = d/dt of the velocity along θ(t) = θ0 + θ̇ t + ½ θ̈ t²
+        let thdd = -1.3;
+        let acc = md.four_bar_acceleration(&q, &v, thdd);
+        let h = 1e-5;
+        let vel_at = |t: f64| {
+            let th = q0[4] + thd * t + 0.5 * thdd * t * t;
+            let (qt, _) = md.four_bar_pose(th, [foot, 0.0], [tip, 0.0], mode);
+            md.four_bar_velocity(&qt, thd + thdd * t)
+        };
+        let (vp, vm) = (vel_at(h), vel_at(-h));
+        let fd: Vec<f64> = (0..5).map(|i| (vp[i] - vm[i]) / (2.0 * h)).collect();
+        close("four-bar acceleration", &acc, &fd, 1e-6);
+        // the pose's derivative in θ by dual numbers equals the velocity at θ̇ = 1
+        let (qd, _) = md.four_bar_pose(
+            Dual64::from(q0[4]).derivative(),
+            [Dual64::from(foot), Dual64::from(0.0)],
+            [Dual64::from(tip), Dual64::from(0.0)],
+            mode,
+        );
+        let dq: Vec<f64> = qd.iter().map(|d| d.eps).collect();
+        let v1 = md.four_bar_velocity(&q, 1.0);
+        close("four-bar pose derivative", &dq, &v1, 1e-9);
+    }
+}

@@ -27,19 +27,25 @@
 //! continuous) is regular. The post-checks report the cone width at the
 //! solution's strike poses.
 //!
-//! Measured (crate README, `examples/four_phase_study.rs`): with the touchdown
-//! relaxed to a residual contact speed of 0.5–1 m/s the four-phase problem
-//! solves (J = 1423 against 1039 for the two-phase gait, T2 on its lower
-//! bound); tightening the touchdown makes it ever more expensive and below
-//! 0.1 m/s no solution is found.
+//! # The double supports
 //!
-//! In the double-support phases the anchor contact (the one that lifts off
-//! at the end) defines `x, y` (partitioned) and the second contact is
-//! enforced at acceleration level, `C q̈ + Ċ q̇ = 0`, with its position and
-//! velocity invariants set by the strike (index-1 form; its drift is
-//! checked afterwards). At the lift-off the whole force of the opening
-//! contact vanishes, and its unilateral and friction rows are windowed off
-//! the end point ([`super::parts::ReleaseWindow`]).
+//! With the partitioned formulation a double support is a closed four-bar
+//! in minimal coordinates: θ is its only coordinate, σ, φ, x, y and all
+//! rates follow from the closure ([`crate::model::CrutchModel::four_bar_pose`]),
+//! so both contacts hold at position level at every point. An index-1 form
+//! with the second contact at acceleration level drifts, and the optimiser
+//! exploited it by decimetres. At the lift-off the whole force of the
+//! opening contact vanishes, and its unilateral and friction rows are
+//! windowed off the end point ([`super::parts::ReleaseWindow`]).
+//! [`double_support_alone`] solves a double support on its own.
+//!
+//! # Status
+//!
+//! Each double support alone can end in a lift-off, but the whole periodic
+//! cycle has not been solved yet. It ends `RestorationFailed` from every
+//! guess tried; the crate README has the measurements. The touchdown-speed
+//! and cycle-closure tolerances of [`StyleOptions`] are continuation aids
+//! for that search.
 
 use std::sync::Arc;
 
@@ -113,6 +119,11 @@ impl GaitStyle for FourPhase {
             mu: model.params.friction_coefficient,
             shift_stride: shift,
             touchdown_speed_tolerance: opts.touchdown_speed_tolerance_m_per_s,
+            continuity_tolerance: if shift {
+                opts.cycle_closure_tolerance
+            } else {
+                0.0
+            },
         };
         let strike = |new, old| match opts.touchdown {
             TouchdownKind::Soft => TransitionKind::SoftStrike { new, old },
@@ -281,26 +292,7 @@ impl FourPhase {
         let m = two.model.as_ref();
         let mg = m.derived.m * m.derived.g;
         let p = sol.parameters.clone();
-        let copy = |k: usize| {
-            let ph = &sol.phases[k];
-            let times: Vec<f64> = ph.tau.iter().map(|t| t * ph.duration).collect();
-            PhaseGuess {
-                initial_time: None,
-                duration: Some(ph.duration),
-                states: Trajectory::Samples {
-                    times: times.clone(),
-                    values: ph.states.clone(),
-                },
-                controls: Trajectory::Samples {
-                    times: times.clone(),
-                    values: ph.controls.clone(),
-                },
-                algebraics: Trajectory::Samples {
-                    times,
-                    values: ph.algebraics.clone(),
-                },
-            }
-        };
+        let copy = |k: usize| solved_phase_guess(sol, k);
         let hold = |k_pre: usize, layout: &super::parts::Layout, new: Contact, old: Contact| {
             let ph = &sol.phases[k_pre];
             let last = ph.tau.len() - 1;
@@ -331,5 +323,174 @@ impl FourPhase {
                 *slot = Some(imp);
             }
         }
+    }
+}
+
+/// Initial guess of [`double_support_alone`]: a uniform leg rotation that
+/// ends at `theta_end_rad` with rate `thetad_rad_per_s`, over `duration_s`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DoubleSupportGuess {
+    /// Leg angle θ at the end [rad].
+    pub theta_end_rad: f64,
+    /// Constant leg rate θ̇ [rad/s].
+    pub thetad_rad_per_s: f64,
+    /// Duration [s].
+    pub duration_s: f64,
+}
+
+/// A double support studied alone: `phase` (ph2 or ph4) with L1, L2 fixed,
+/// a free initial state and the lift-off of its first contact at the end
+/// (`λ = 0`, [`super::parts::ReleaseWindow`]), minimising `∫τ² dt / (L1 + L2)`
+/// over a duration in `[0.02, max_duration_s]`. Feasible iff the phase can
+/// end in a lift-off, which is what the four-phase style needs; the test
+/// bed for the four-bar minimal coordinates. Returns the problem and the
+/// guess.
+#[allow(clippy::too_many_arguments)]
+pub fn double_support_alone(
+    model: &Arc<CrutchModel>,
+    bounds: &crate::config::Bounds,
+    phase: Phase,
+    l1: f64,
+    l2: f64,
+    intervals: usize,
+    max_duration_s: f64,
+    guess: DoubleSupportGuess,
+) -> Result<(Problem, ProblemGuess), StyleError> {
+    use super::parts::{EffortPerDistance, EndpointContactForce};
+    use ocp_core::Variable;
+    if !matches!(phase, Phase::DoubleSupport1 | Phase::DoubleSupport2) {
+        return Err(StyleError::Invalid {
+            field: "phase",
+            value: format!("{phase:?}"),
+            expected: "a double-support phase",
+        });
+    }
+    let mut pb = Problem::new(format!("{phase:?} alone"));
+    pb.add_parameter(Variable::new("L1").bounds(l1, l1).nominal(1.0));
+    pb.add_parameter(Variable::new("L2").bounds(l2, l2).nominal(1.0));
+    let layout = layout_of(phase, super::parts::Formulation::Partitioned);
+    let opening = phase.contacts()[0];
+    let idx = add_contact_phase(
+        &mut pb,
+        model,
+        "double support",
+        &layout,
+        intervals,
+        [0.02, max_duration_s],
+        bounds,
+        0.0,
+        Some(opening),
+    )?;
+    pb.add_event(Event::equality(
+        "lift-off: force of the opening contact zero at the end",
+        vec![Endpoint::end(idx)],
+        EndpointContactForce {
+            offset: layout.num_accels(),
+        },
+    ));
+    pb.set_objective(
+        vec![],
+        EffortPerDistance {
+            phases: 1,
+            scale: 1e-4,
+        },
+    );
+    let mg = model.derived.m * model.derived.g;
+    let t = guess.duration_s;
+    let p = [l1, l2, t];
+    let g = phase_guess_from_angles(
+        model,
+        &layout,
+        &p,
+        t,
+        &[0.0, 0.5 * mg, 0.0, 0.5 * mg],
+        |s| {
+            let th = guess.theta_end_rad + guess.thetad_rad_per_s * (s - t);
+            let (q, _) = layout.q_v(model, &[th, guess.thetad_rad_per_s], &p);
+            [q[2], q[3], q[4]]
+        },
+    );
+    let events = pb.events().len();
+    Ok((
+        pb,
+        ProblemGuess {
+            phases: vec![g],
+            parameters: Some(p.to_vec()),
+            event_variables: vec![None; events],
+        },
+    ))
+}
+
+impl FourPhase {
+    /// Replace the guess of a built four-phase problem `gp4` by one built
+    /// around two solved double supports (`ds1`, `ds2`: problems and
+    /// solutions of [`double_support_alone`] for ph2 and ph4, with the same
+    /// L1, L2): ph2 and ph4 are those solutions; ph1 (duration `t1`) and ph3
+    /// (`t3`) interpolate the three angles linearly between the adjacent
+    /// double supports' end and start poses, through `mid1` and `mid3`
+    /// ([σ, φ, θ], rad) at mid-phase.
+    #[allow(clippy::too_many_arguments)]
+    pub fn guess_from_double_supports(
+        gp4: &mut GaitProblem,
+        ds1: &ocp_core::Solution,
+        ds2: &ocp_core::Solution,
+        t1: f64,
+        t3: f64,
+        mid1: [f64; 3],
+        mid3: [f64; 3],
+    ) {
+        let m = gp4.model.clone();
+        let mg = m.derived.m * m.derived.g;
+        let p = [ds1.parameters[0], ds1.parameters[1]];
+        let copy = |s: &ocp_core::Solution| solved_phase_guess(s, 0);
+        let angles_at = |k: usize, s: &ocp_core::Solution, end: bool| {
+            let ph = &s.phases[0];
+            let i = if end { ph.tau.len() - 1 } else { 0 };
+            let pp = [p[0], p[1], ph.duration];
+            let (q, _) = gp4.phases[k].layout.q_v(&m, &ph.states[i], &pp);
+            [q[2], q[3], q[4]]
+        };
+        let (ds1_start, ds1_end) = (angles_at(1, ds1, false), angles_at(1, ds1, true));
+        let (ds2_start, ds2_end) = (angles_at(3, ds2, false), angles_at(3, ds2, true));
+        let pp = [p[0], p[1]];
+        let g1 = phase_guess_from_angles(&m, &gp4.phases[0].layout, &pp, t1, &[0.0, mg], |t| {
+            piecewise_angles(&[ds2_end, mid1, ds1_start], t1, t)
+        });
+        let g3 = phase_guess_from_angles(&m, &gp4.phases[2].layout, &pp, t3, &[0.0, mg], |t| {
+            piecewise_angles(&[ds1_end, mid3, ds2_start], t3, t)
+        });
+        gp4.guess.phases = vec![g1, copy(ds1), g3, copy(ds2)];
+        gp4.guess.parameters = Some(vec![
+            p[0],
+            p[1],
+            t1,
+            ds1.phases[0].duration,
+            t3,
+            ds2.phases[0].duration,
+        ]);
+    }
+}
+
+/// The guess of one phase from a solved phase `k` of `sol`: its states,
+/// controls and algebraics on its own time grid.
+fn solved_phase_guess(sol: &ocp_core::Solution, k: usize) -> ocp_core::PhaseGuess {
+    use ocp_core::Trajectory;
+    let ph = &sol.phases[k];
+    let times: Vec<f64> = ph.tau.iter().map(|t| t * ph.duration).collect();
+    ocp_core::PhaseGuess {
+        initial_time: None,
+        duration: Some(ph.duration),
+        states: Trajectory::Samples {
+            times: times.clone(),
+            values: ph.states.clone(),
+        },
+        controls: Trajectory::Samples {
+            times: times.clone(),
+            values: ph.controls.clone(),
+        },
+        algebraics: Trajectory::Samples {
+            times,
+            values: ph.algebraics.clone(),
+        },
     }
 }

@@ -95,6 +95,10 @@ pub struct StyleOptions {
     /// touching-down contact, per component [m/s] (0: exact; see
     /// [`parts::TransitionOptions::touchdown_speed_tolerance`]).
     pub touchdown_speed_tolerance_m_per_s: f64,
+    /// Four-phase: allowed mismatch of the cycle-closing lift-off's angle
+    /// [rad] and rate [rad/s] continuity rows (0: a periodic gait). A
+    /// continuation aid for finding a first periodic solution.
+    pub cycle_closure_tolerance: f64,
     /// Impose the impulse friction cone |Λx| ≤ μ Λy at the strikes (spec §4.3).
     pub impulse_friction: bool,
     /// Optional τ continuity across the cycle τ1(0) = τ_last(T) (spec §5.7; off).
@@ -133,6 +137,7 @@ impl Default for StyleOptions {
             prescribed_stride_m: None,
             touchdown: crate::config::TouchdownKind::Soft,
             touchdown_speed_tolerance_m_per_s: 0.0,
+            cycle_closure_tolerance: 0.0,
             impulse_friction: true,
             tau_periodic: false,
             clearance_relaxation_m: 0.0,
@@ -344,7 +349,7 @@ pub fn add_contact_phase(
     let bounds_relax = clearance_relaxation_m;
     let releasing = lifts_off.and_then(|c| layout.contacts.iter().position(|&k| k == c));
     // a copy of the duration as a static parameter, for interior-only
-    // clearance and for the end-of-phase window of a lifting contact
+    // clearance and for the end-point window of a lifting contact
     let clearance_duration_param = if layout.swinging().is_some() || releasing.is_some() {
         let k = problem.add_parameter(
             Variable::new(format!("T {name} (copy)"))
@@ -385,15 +390,22 @@ pub fn add_contact_phase(
                 .nominal(1.0),
         );
     }
-    ph.add_state(Variable::new("sigma").bounds(s_lo, s_hi).nominal(0.5));
-    ph.add_state(Variable::new("phi").bounds(p_lo, p_hi).nominal(0.5));
+    // a four-bar (double support, partitioned) has θ as its only coordinate;
+    // σ and φ are bounded as path constraints (kinematics)
+    let four_bar = layout.is_four_bar();
+    if !four_bar {
+        ph.add_state(Variable::new("sigma").bounds(s_lo, s_hi).nominal(0.5));
+        ph.add_state(Variable::new("phi").bounds(p_lo, p_hi).nominal(0.5));
+    }
     ph.add_state(Variable::new("theta").bounds(t_lo, t_hi).nominal(0.5));
     if layout.formulation == Formulation::Full {
         ph.add_state(Variable::new("xd").bounds(v_lo, v_hi).nominal(1.0));
         ph.add_state(Variable::new("yd").bounds(v_lo, v_hi).nominal(1.0));
     }
-    ph.add_state(Variable::new("sigmad").bounds(w_lo, w_hi).nominal(2.0));
-    ph.add_state(Variable::new("phid").bounds(w_lo, w_hi).nominal(2.0));
+    if !four_bar {
+        ph.add_state(Variable::new("sigmad").bounds(w_lo, w_hi).nominal(2.0));
+        ph.add_state(Variable::new("phid").bounds(w_lo, w_hi).nominal(2.0));
+    }
     ph.add_state(Variable::new("thetad").bounds(w_lo, w_hi).nominal(2.0));
     ph.add_control(
         Variable::new("tau")
@@ -412,8 +424,17 @@ pub fn add_contact_phase(
                 .nominal(5.0),
         );
     }
-    for n in ["sigmadd", "phidd", "thetadd"] {
-        ph.add_algebraic(Variable::new(n).bounds(-acc_bound, acc_bound).nominal(10.0));
+    let accels: &[&str] = if four_bar {
+        &["thetadd"]
+    } else {
+        &["sigmadd", "phidd", "thetadd"]
+    };
+    for n in accels {
+        ph.add_algebraic(
+            Variable::new(*n)
+                .bounds(-acc_bound, acc_bound)
+                .nominal(10.0),
+        );
     }
     for (ci, c) in layout.contacts.iter().enumerate() {
         let tag = match c {
@@ -452,23 +473,23 @@ pub fn add_contact_phase(
     let nominal = eom.nominal();
     ph.add_scaled_path_constraint("eom", eom, vec![0.0; n_eom], vec![0.0; n_eom], nominal);
     let nc = layout.contacts.len();
-    let release = match (releasing, clearance_duration_param) {
-        (Some(contact), Some(param)) => Some(parts::ReleaseWindow {
+    let windows: Vec<parts::ReleaseWindow> = match (releasing, clearance_duration_param) {
+        (Some(contact), Some(param)) => vec![parts::ReleaseWindow {
             contact,
             param,
             offset: 0.05 * mg,
             normal_lower: bounds.lambda_y_body_weights[0] * mg,
-        }),
-        _ => None,
+        }],
+        _ => vec![],
     };
-    let nf = FrictionCone::rows(nc, release);
+    let nf = FrictionCone::rows(nc, &windows);
     ph.add_scaled_path_constraint(
         "friction",
         FrictionCone {
             mu: model.params.friction_coefficient,
             contacts: nc,
             offset: layout.num_accels(),
-            release,
+            windows,
         },
         vec![f64::NEG_INFINITY; nf],
         vec![0.0; nf],
@@ -481,6 +502,11 @@ pub fn add_contact_phase(
     if layout.formulation == Formulation::Partitioned {
         lo.extend([bounds.x_m[0], bounds.y_m[0], v_lo, v_lo]);
         hi.extend([bounds.x_m[1], bounds.y_m[1], v_hi, v_hi]);
+    }
+    if four_bar {
+        // σ, φ, σ̇, φ̇ and the closure margin h² ≥ (1 cm)²
+        lo.extend([s_lo, p_lo, w_lo, w_lo, 1e-4]);
+        hi.extend([s_hi, p_hi, w_hi, w_hi, f64::INFINITY]);
     }
     ph.add_path_constraint(
         "kinematics",
@@ -509,6 +535,7 @@ pub fn add_contact_phase(
     ph.add_integrand(
         &["effort", "shoulder_work"],
         EffortAndPower {
+            ctx: ctx.clone(),
             layout: layout.clone(),
         },
     );

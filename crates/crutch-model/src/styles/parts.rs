@@ -58,19 +58,63 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// Number of states (6 partitioned, 10 full).
-    pub fn num_states(&self) -> usize {
-        match self.formulation {
-            Formulation::Partitioned => 6,
-            Formulation::Full => 10,
-        }
+    /// True for a closed four-bar in minimal coordinates: the partitioned
+    /// formulation of a phase with two closed contacts (double support).
+    /// Its only coordinate is the leg angle θ ([`CrutchModel::four_bar_pose`]):
+    /// both contacts hold at position level at every point, so nothing
+    /// drifts.
+    pub fn is_four_bar(&self) -> bool {
+        self.formulation == Formulation::Partitioned && self.contacts.len() == 2
     }
-    /// Number of accelerations among the algebraics (3 or 5).
+    /// Number of states (2 four-bar, 6 partitioned, 10 full).
+    pub fn num_states(&self) -> usize {
+        2 * self.num_accels()
+    }
+    /// Number of accelerations among the algebraics (1, 3 or 5).
     pub fn num_accels(&self) -> usize {
         match self.formulation {
+            _ if self.is_four_bar() => 1,
             Formulation::Partitioned => 3,
             Formulation::Full => 5,
         }
+    }
+    /// Four-bar: feet and tip floor points `[foot, tip]` [m] and the
+    /// assembly mode (+1 if the tips are ahead of the feet).
+    fn four_bar_frame<D: DualNum<Primitive = f64> + Copy>(&self, p: &[D]) -> ([D; 2], [D; 2], f64) {
+        let (fi, ti) = if self.contacts[0] == Contact::Foot {
+            (0, 1)
+        } else {
+            (1, 0)
+        };
+        let rank = |f: FloorPoint| match f {
+            FloorPoint::Origin => 0,
+            FloorPoint::L1 => 1,
+            FloorPoint::Stride => 2,
+        };
+        let mode = if rank(self.floor[ti]) > rank(self.floor[fi]) {
+            1.0
+        } else {
+            -1.0
+        };
+        (
+            [self.floor[fi].x(p), D::zero()],
+            [self.floor[ti].x(p), D::zero()],
+            mode,
+        )
+    }
+    /// Four-bar: `h²` [m²] of [`CrutchModel::four_bar_pose`] (distance² of
+    /// the shoulder from the hip → tip line; must stay positive). `None`
+    /// for other layouts.
+    pub fn four_bar_margin<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        model: &CrutchModel,
+        x: &[D],
+        p: &[D],
+    ) -> Option<D> {
+        self.is_four_bar().then(|| {
+            let (foot, tip, mode) = self.four_bar_frame(p);
+            model.four_bar_pose(x[0], foot, tip, mode).1
+        })
     }
     /// Number of algebraic variables (accelerations + 2 per contact).
     pub fn num_algebraics(&self) -> usize {
@@ -79,6 +123,9 @@ impl Layout {
     /// Contacts enforced at acceleration level (all but the anchor when
     /// partitioned, all when full).
     pub fn acceleration_contacts(&self) -> &[Contact] {
+        if self.is_four_bar() {
+            return &[];
+        }
         match self.formulation {
             Formulation::Partitioned => &self.contacts[1..],
             Formulation::Full => &self.contacts[..],
@@ -100,6 +147,12 @@ impl Layout {
         x: &[D],
         p: &[D],
     ) -> ([D; 5], [D; 5]) {
+        if self.is_four_bar() {
+            let (foot, tip, mode) = self.four_bar_frame(p);
+            let (q, _) = model.four_bar_pose(x[0], foot, tip, mode);
+            let v = model.four_bar_velocity(&q, x[1]);
+            return (q, v);
+        }
         match self.formulation {
             Formulation::Partitioned => {
                 let anchor = self.contacts[0];
@@ -126,6 +179,9 @@ impl Layout {
         v: &[D; 5],
         z: &[D],
     ) -> [D; 5] {
+        if self.is_four_bar() {
+            return model.four_bar_acceleration(q, v, z[0]);
+        }
         match self.formulation {
             Formulation::Partitioned => {
                 model.consistent_acceleration(q, v, &[z[0], z[1], z[2]], self.contacts[0])
@@ -143,16 +199,11 @@ impl Layout {
         &z[self.num_accels()..]
     }
 
-    /// The three angles and three rates from the states.
-    pub fn angles_rates<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D]) -> ([D; 3], [D; 3]) {
-        match self.formulation {
-            Formulation::Partitioned => ([x[0], x[1], x[2]], [x[3], x[4], x[5]]),
-            Formulation::Full => ([x[2], x[3], x[4]], [x[7], x[8], x[9]]),
-        }
-    }
-
     /// States from a full `(q, q̇)` (for initial guesses).
     pub fn states_from(&self, q: &[f64; 5], v: &[f64; 5]) -> Vec<f64> {
+        if self.is_four_bar() {
+            return vec![q[4], v[4]];
+        }
         match self.formulation {
             Formulation::Partitioned => vec![q[2], q[3], q[4], v[2], v[3], v[4]],
             Formulation::Full => q.iter().chain(v.iter()).copied().collect(),
@@ -162,6 +213,7 @@ impl Layout {
     /// Algebraics from full accelerations and forces (for initial guesses).
     pub fn algebraics_from(&self, a: &[f64; 5], lambda: &[f64]) -> Vec<f64> {
         let mut z: Vec<f64> = match self.formulation {
+            _ if self.is_four_bar() => vec![a[4]],
             Formulation::Partitioned => a[2..].to_vec(),
             Formulation::Full => a.to_vec(),
         };
@@ -250,9 +302,9 @@ impl PhaseFunction for Eom {
 }
 
 /// Friction cone per contact: `λx − μ λy ≤ 0`, `−λx − μ λy ≤ 0`; with a
-/// [`ReleaseWindow`] also the normal force `−λy ≤ 0` of the releasing
-/// contact (whose variable bound is then relaxed), all three windowed at
-/// the end point.
+/// [`ReleaseWindow`] also the normal force `−λy ≤ 0` of the windowed contact
+/// (whose variable bound is then relaxed), all three windowed at the end
+/// point.
 pub struct FrictionCone {
     /// μ.
     pub mu: f64,
@@ -260,41 +312,41 @@ pub struct FrictionCone {
     pub contacts: usize,
     /// Offset of λ in z.
     pub offset: usize,
-    /// End-of-phase window of a contact that lifts off at the end.
-    pub release: Option<ReleaseWindow>,
+    /// End-of-phase windows of contacts that lift off at the end.
+    pub windows: Vec<ReleaseWindow>,
 }
 
-/// End-of-phase window of a contact that lifts off when its phase ends
-/// (the lift-off event imposes `λ = 0` there): its friction-cone rows and
-/// its normal-force row `−λy ≤ 0` get the offset `offset · exp(−((1 − u)/ε)²)`
-/// (u = t/T from the duration copy `p[param]`, ε = [`ENDPOINT_WINDOW`]),
-/// so they hold on every point but the last one. Without it the end point
-/// has `λ = 0` as an equality with `λy ≥ 0` and both cone rows active: an
-/// empty interior (MFCQ fails) on which an interior-point method stalls.
+/// End-point window of a contact that lifts off when its phase ends (the
+/// lift-off event imposes `λ = 0` there): its friction-cone rows and its
+/// normal-force row `−λy ≤ 0` get the offset `offset · exp(−((1 − u)/ε)²)`
+/// (u = t/T from the duration copy `p[param]`, ε = [`ENDPOINT_WINDOW`]), so
+/// they hold on every point but the last one. Without it the end point has `λ = 0` as an equality with
+/// `λy ≥ 0` and both cone rows active: an empty interior (MFCQ fails) on
+/// which an interior-point method stalls.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ReleaseWindow {
-    /// Index of the releasing contact in the layout's contacts.
+    /// Index of the contact in the layout's contacts.
     pub contact: usize,
     /// Index in `p` of the copy of the phase duration [s].
     pub param: usize,
     /// Offset at the end point [N].
     pub offset: f64,
-    /// Lower bound of the releasing contact's normal force on the other
-    /// points [N] (the `lambda_y_body_weights` lower bound, 0 by default).
+    /// Lower bound of the contact's normal force on the other points [N]
+    /// (the `lambda_y_body_weights` lower bound, 0 by default).
     pub normal_lower: f64,
 }
 
 impl FrictionCone {
-    /// Number of rows: 2 per contact, plus the windowed normal-force row of
-    /// a releasing contact.
-    pub fn rows(contacts: usize, release: Option<ReleaseWindow>) -> usize {
-        2 * contacts + usize::from(release.is_some())
+    /// Number of rows: 2 per contact, plus one windowed normal-force row per
+    /// window.
+    pub fn rows(contacts: usize, windows: &[ReleaseWindow]) -> usize {
+        2 * contacts + windows.len()
     }
 }
 
 impl PhaseFunction for FrictionCone {
     fn num_outputs(&self) -> usize {
-        Self::rows(self.contacts, self.release)
+        Self::rows(self.contacts, &self.windows)
     }
     fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
         for c in 0..self.contacts {
@@ -302,20 +354,24 @@ impl PhaseFunction for FrictionCone {
             let ly = a.z[self.offset + 2 * c + 1];
             out[2 * c] = lx - ly * self.mu;
             out[2 * c + 1] = -lx - ly * self.mu;
-            if let Some(r) = self.release.filter(|r| r.contact == c) {
-                // phases start at t = 0, so u = t / T
-                let v = -(a.t / a.p[r.param]) + 1.0;
-                let off = (-(v * v) / (ENDPOINT_WINDOW * ENDPOINT_WINDOW)).exp() * r.offset;
-                out[2 * c] -= off;
-                out[2 * c + 1] -= off;
-                out[2 * self.contacts] = -ly + r.normal_lower - off;
-            }
+        }
+        for (k, r) in self.windows.iter().enumerate() {
+            let c = r.contact;
+            let ly = a.z[self.offset + 2 * c + 1];
+            // phases start at t = 0, so u = t / T
+            let w = -(a.t / a.p[r.param]) + 1.0;
+            let off = (-(w * w) / (ENDPOINT_WINDOW * ENDPOINT_WINDOW)).exp() * r.offset;
+            out[2 * c] -= off;
+            out[2 * c + 1] -= off;
+            out[2 * self.contacts + k] = -ly + r.normal_lower - off;
         }
     }
 }
 
 /// Joint angles `[θ − φ (hip flexion), σ − φ (shoulder flexion)]` [rad], and for
-/// the partitioned formulation also `[x, y, ẋ, ẏ]` (dependent coordinates).
+/// the partitioned formulation also `[x, y, ẋ, ẏ]` (dependent coordinates);
+/// for a four-bar also `[σ, φ, σ̇, φ̇, h²]` (the dependent angles and rates,
+/// and the closure margin of [`Layout::four_bar_margin`]).
 pub struct Kinematics {
     /// Context.
     pub ctx: Ctx,
@@ -326,6 +382,7 @@ pub struct Kinematics {
 impl PhaseFunction for Kinematics {
     fn num_outputs(&self) -> usize {
         match self.layout.formulation {
+            _ if self.layout.is_four_bar() => 11,
             Formulation::Partitioned => 6,
             Formulation::Full => 2,
         }
@@ -339,6 +396,13 @@ impl PhaseFunction for Kinematics {
             out[3] = q[1];
             out[4] = v[0];
             out[5] = v[1];
+        }
+        if let Some(h2) = self.layout.four_bar_margin(&self.ctx.model, a.x, a.p) {
+            out[6] = q[2];
+            out[7] = q[3];
+            out[8] = v[2];
+            out[9] = v[3];
+            out[10] = h2;
         }
     }
 }
@@ -406,6 +470,8 @@ impl BoundaryFunction for DurationCopy {
 
 /// Integrands `[τ², τ (σ̇ − φ̇)]`: effort and shoulder power [N² m², W].
 pub struct EffortAndPower {
+    /// Context.
+    pub ctx: Ctx,
     /// Layout of the phase.
     pub layout: Layout,
 }
@@ -416,9 +482,9 @@ impl PhaseFunction for EffortAndPower {
     }
     fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
         let tau = a.u[0];
-        let (_, r) = self.layout.angles_rates(a.x);
+        let (_, v) = self.layout.q_v(&self.ctx.model, a.x, a.p);
         out[0] = tau * tau;
-        out[1] = tau * (r[0] - r[1]);
+        out[1] = tau * (v[2] - v[3]);
     }
 }
 
@@ -525,6 +591,11 @@ pub struct TransitionOptions {
     /// studies: the residual velocity is dropped without an impulse, which
     /// the drift post-check then reports.
     pub touchdown_speed_tolerance: f64,
+    /// Velocity-continuous transitions (soft strikes, lift-offs): each
+    /// continuity row (angles [rad], rates [rad/s]) may be off by up to this
+    /// much (0: exact). A continuation aid only; a solution with a positive
+    /// value is not a gait.
+    pub continuity_tolerance: f64,
 }
 
 /// An event between the end of phase `pre` and the start of phase `post`
@@ -532,11 +603,13 @@ pub struct TransitionOptions {
 ///
 /// Outputs (in this order; bounds from [`Transition::bounds`]):
 /// 1. strikes: `r_new(q⁻) − (X_new, 0)` (2);
-/// 2. position continuity: angles (3, partitioned post) or `q⁺ = q⁻ − shift` (5, full post);
+/// 2. position continuity: θ (1, four-bar post), angles (3, partitioned
+///    post) or `q⁺ = q⁻ − shift` (5, full post);
 /// 3. impacts: `M(q)(q̇⁺ − q̇⁻) − Σ Cᵢᵀ Λᵢ` (5); soft strike and lift-off:
-///    `q̇⁺ − q̇⁻` (5, full) or rates (3);
-/// 4. `C_i q̇⁺ = 0` for every post contact not implied by the post layout (2 each;
-///    soft strike: the new contact only, the touchdown-at-rest condition);
+///    `q̇⁺ − q̇⁻` (5, full), rates (3) or θ̇ (1, four-bar);
+/// 4. impacts: `C_i q̇⁺ = 0` for every post contact not implied by the post
+///    layout (2 each); soft strike: the touchdown at rest `C_new q̇⁻ = 0`
+///    (2, within ± the tolerance);
 /// 5. impacts: approach `(C_new q̇⁻)_y ≤ 0` (1);
 /// 6. release: old contact separates `(C_old q̇⁺)_y ≥ 0` (1); lift-off: `λ_old⁻ = 0` (2);
 /// 7. optional impulse friction cone (2 per post contact).
@@ -566,10 +639,10 @@ impl Transition {
     }
 
     fn post_velocity_constraints(&self) -> Vec<Contact> {
-        if let TransitionKind::SoftStrike { new, .. } = self.kind {
-            // the touchdown condition; the kept contact's invariant comes
-            // with the pre phase (partitioned: exact; full: drifted)
-            return vec![new];
+        if !self.is_impact() || self.post.is_four_bar() {
+            // lift-off and soft touchdown: velocity continuity; a four-bar
+            // post state satisfies both contact velocities by construction
+            return vec![];
         }
         let contacts = &self.post.contacts;
         match self.post.formulation {
@@ -597,8 +670,13 @@ impl Transition {
         )
     }
 
+    fn is_soft(&self) -> bool {
+        matches!(self.kind, TransitionKind::SoftStrike { .. })
+    }
+
     fn n_pos(&self) -> usize {
         match self.post.formulation {
+            _ if self.post.is_four_bar() => 1,
             Formulation::Partitioned => 3,
             Formulation::Full => 5,
         }
@@ -619,14 +697,19 @@ impl Transition {
         if self.is_strike() {
             eq(2, &mut lo, &mut up);
         }
-        eq(self.n_pos(), &mut lo, &mut up);
-        eq(self.n_vel(), &mut lo, &mut up);
-        if let TransitionKind::SoftStrike { .. } = self.kind {
+        let k = self.opts.continuity_tolerance;
+        if k > 0.0 && !self.is_impact() {
+            lo.extend(std::iter::repeat_n(-k, self.n_pos() + self.n_vel()));
+            up.extend(std::iter::repeat_n(k, self.n_pos() + self.n_vel()));
+        } else {
+            eq(self.n_pos(), &mut lo, &mut up);
+            eq(self.n_vel(), &mut lo, &mut up);
+        }
+        eq(2 * self.post_velocity_constraints().len(), &mut lo, &mut up);
+        if self.is_soft() {
             let t = self.opts.touchdown_speed_tolerance;
             lo.extend([-t; 2]);
             up.extend([t; 2]);
-        } else {
-            eq(2 * self.post_velocity_constraints().len(), &mut lo, &mut up);
         }
         match self.kind {
             TransitionKind::StrikeRelease { .. } => {
@@ -664,6 +747,9 @@ impl Transition {
             1.0,
             2 * self.post_velocity_constraints().len(),
         ));
+        if self.is_soft() {
+            n.extend([1.0, 1.0]);
+        }
         match self.kind {
             TransitionKind::StrikeRelease { .. } => n.extend([1.0, 1.0]),
             TransitionKind::StrikeKeepBoth { .. } => n.push(1.0),
@@ -705,11 +791,12 @@ impl BoundaryFunction for Transition {
             D::zero()
         };
         match self.post.formulation {
+            // θ, the four-bar's coordinate (σ, φ follow from the closure,
+            // which the strike position rows make hold for the pre angles)
+            _ if self.post.is_four_bar() => put(qp[4] - qm[4], out),
             Formulation::Partitioned => {
-                let (am, _) = self.pre.angles_rates(pre.x);
-                let (ap, _) = self.post.angles_rates(post.x);
-                for i in 0..3 {
-                    put(ap[i] - am[i], out);
+                for i in 2..5 {
+                    put(qp[i] - qm[i], out);
                 }
             }
             Formulation::Full => {
@@ -741,22 +828,28 @@ impl BoundaryFunction for Transition {
             r.iter().for_each(|&ri| put(ri, out));
         } else {
             match self.post.formulation {
+                _ if self.post.is_four_bar() => put(vp[4] - vm[4], out),
                 Formulation::Full => {
                     for i in 0..5 {
                         put(vp[i] - vm[i], out);
                     }
                 }
                 Formulation::Partitioned => {
-                    let (_, rm) = self.pre.angles_rates(pre.x);
-                    let (_, rp) = self.post.angles_rates(post.x);
-                    for i in 0..3 {
-                        put(rp[i] - rm[i], out);
+                    for i in 2..5 {
+                        put(vp[i] - vm[i], out);
                     }
                 }
             }
         }
         for c in self.post_velocity_constraints() {
             let cv = m.contact_velocity(c, &qm, &vp);
+            put(cv[0], out);
+            put(cv[1], out);
+        }
+        if let TransitionKind::SoftStrike { new, .. } = self.kind {
+            // touchdown at rest: the new contact's pre velocity (its force
+            // may start at any value ≥ 0: τ can change at the event)
+            let cv = m.contact_velocity(new, &qm, &vm);
             put(cv[0], out);
             put(cv[1], out);
         }
@@ -787,6 +880,26 @@ impl BoundaryFunction for Transition {
                 put(-lx - ly * self.opts.mu, out);
             }
         }
+    }
+}
+
+/// The force `λ` [N] of one contact at a phase endpoint (2 outputs): the
+/// event's single endpoint's algebraics `z[offset..offset + 2]`, with
+/// `offset` = [`Layout::num_accels`] + 2 × (index of the contact in the
+/// layout). For boundary conditions on contact forces (e.g. a double
+/// support studied alone, starting or ending unloaded).
+pub struct EndpointContactForce {
+    /// Offset of the contact's λ in the endpoint's algebraics.
+    pub offset: usize,
+}
+
+impl BoundaryFunction for EndpointContactForce {
+    fn num_outputs(&self) -> usize {
+        2
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, out: &mut [D]) {
+        out[0] = a.endpoints[0].z[self.offset];
+        out[1] = a.endpoints[0].z[self.offset + 1];
     }
 }
 

@@ -153,6 +153,7 @@ impl GaitStyle for TwoPhase {
             mu: model.params.friction_coefficient,
             shift_stride: shift,
             touchdown_speed_tolerance: 0.0,
+            continuity_tolerance: 0.0,
         };
         let e1 = Transition {
             ctx: ctx.clone(),
