@@ -31,6 +31,10 @@
 //!   keep-both impact touchdown), `GUESS_DS` (double-support guess
 //!   duration), `CLOSURE` (cycle-closure tolerance for all steps), `SS_MIN`
 //!   (lower single-support duration bound);
+//! - `CHAIN=1` builds the guess by solving the phases one by one (DS1
+//!   alone, the swing from its lift-off, DS2 from the swing's end, the stance
+//!   between them with both ends fixed); `FORWARD=1` chains from a free
+//!   stance instead;
 //! - output: `DIAG=1` lists the largest violations after a failure;
 //!   `SCAN_STEPS=1` scans the zero-force states over (L1, L2); `SUB=1`
 //!   solves the first double support alone instead (`SUB2=1`: the second;
@@ -41,6 +45,7 @@ use crutch_model::config::RunConfig;
 use crutch_model::gait::{SolveSettings, solve_gait, solve_gait_from, style_options_from};
 use crutch_model::impact::keep_both_cone;
 use crutch_model::model::{Contact, CrutchModel};
+use crutch_model::styles::four_phase::solved_phase_guess;
 use crutch_model::styles::{FourPhase, GaitStyle, TwoPhase};
 
 fn main() {
@@ -288,7 +293,38 @@ fn main() {
         let mut gp = FourPhase
             .build(model.clone(), &o)
             .expect("four-phase problem");
-        if prev.is_none() && std::env::var("BUILT").is_ok() {
+        if prev.is_none() && std::env::var("CHAIN").is_ok() {
+            let found = if std::env::var("FORWARD").is_ok() {
+                chain_forward(
+                    &model,
+                    &cfg,
+                    &settings,
+                    l1,
+                    l2,
+                    o.intervals,
+                    o.double_support_intervals,
+                    &r2,
+                )
+            } else {
+                chain(
+                    &model,
+                    &cfg,
+                    &settings,
+                    l1,
+                    l2,
+                    o.intervals,
+                    o.double_support_intervals,
+                )
+            };
+            let Some((sols, l2c)) = found else {
+                println!("chain failed");
+                return;
+            };
+            gp.guess.phases = sols.iter().map(|s| solved_phase_guess(s, 0)).collect();
+            let d: Vec<f64> = sols.iter().map(|s| s.phases[0].duration).collect();
+            let l1c = sols[1].parameters[0];
+            gp.guess.parameters = Some(vec![l1c, l2c, d[0], d[1], d[2], d[3]]);
+        } else if prev.is_none() && std::env::var("BUILT").is_ok() {
             use crutch_model::model::Phase;
             use crutch_model::styles::four_phase::{DoubleSupportGuess, double_support_alone};
             let env = |k: &str, d: f64| {
@@ -297,7 +333,7 @@ fn main() {
                     .and_then(|v| v.parse().ok())
                     .unwrap_or(d)
             };
-            let solve_ds = |phase, th: f64, thd: f64| {
+            let solve_ds = |phase, th: f64, thd: f64, l2: f64| {
                 let (pb, g) = double_support_alone(
                     &model,
                     &o.bounds,
@@ -328,11 +364,20 @@ fn main() {
                 Phase::DoubleSupport1,
                 env("DS1_TH", -5.0),
                 env("DS1_THD", -2.0),
+                l2,
             );
+            // optionally the swing on the crutches from d1's lift-off to a
+            // touchdown of the feet at rest (L2 free)
+            let sw = std::env::var("BUILT_SWING")
+                .is_ok()
+                .then(|| swing_subproblem(&model, &cfg, &settings, l1, o.intervals, &d1))
+                .filter(|s| s.status.is_success());
+            let l2 = sw.as_ref().map_or(l2, |s| s.parameters[1]);
             let d2 = solve_ds(
                 Phase::DoubleSupport2,
                 env("DS2_TH", 5.0),
                 env("DS2_THD", 0.5),
+                l2,
             );
             FourPhase::guess_from_double_supports(
                 &mut gp,
@@ -343,6 +388,14 @@ fn main() {
                 [0.0, (-5.0f64).to_radians(), 0.0],
                 [0.0, (-30.0f64).to_radians(), 0.0],
             );
+            if let Some(sw) = &sw {
+                let ph = &sw.phases[0];
+                gp.guess.phases[2] = solved_phase_guess(sw, 0);
+                if let Some(p) = gp.guess.parameters.as_mut() {
+                    p[1] = l2;
+                    p[4] = ph.duration;
+                }
+            }
         } else if prev.is_none() && std::env::var("COLD").is_err() {
             FourPhase::guess_from_two_phase(
                 &mut gp,
@@ -545,15 +598,8 @@ fn ds1_subproblem(
     let sol = pb
         .solve(&ocp_core::Guess::Given(guess), &opts)
         .expect("solve");
-    {
-        let nlp = pb
-            .transcribe(
-                &pb.meshes(),
-                settings.transcription,
-                &ocp_core::Guess::Solution(Box::new(sol.clone())),
-            )
-            .expect("transcription");
-        print_violations(&nlp, 12);
+    if !sol.status.is_success() {
+        print_solution_violations(&pb, settings, &sol, 12);
     }
     let ph = &sol.phases[0];
     let last = ph.tau.len() - 1;
@@ -568,4 +614,520 @@ fn ds1_subproblem(
         ph.states[last][1],
         sol.iterations
     );
+    if std::env::var("SWING").is_ok() && sol.status.is_success() {
+        let _ = swing_subproblem(model, cfg, settings, l1, n, &sol);
+    }
+}
+
+/// Fixed states of a phase endpoint (the event's single endpoint).
+struct FixedStart {
+    x0: Vec<f64>,
+}
+
+impl ocp_core::BoundaryFunction for FixedStart {
+    fn num_outputs(&self) -> usize {
+        self.x0.len()
+    }
+    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        a: &ocp_core::BoundaryArgs<'_, D>,
+        out: &mut [D],
+    ) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = a.endpoints[0].x[i] - self.x0[i];
+        }
+    }
+}
+
+/// Touchdown at rest of `contact` at the floor point `floor` at the phase end.
+struct SoftEnd {
+    model: Arc<CrutchModel>,
+    layout: crutch_model::styles::parts::Layout,
+    contact: Contact,
+    floor: crutch_model::styles::parts::FloorPoint,
+    /// Target `floor − (L1 + L2)` (the previous stride's point).
+    minus_stride: bool,
+}
+
+impl ocp_core::BoundaryFunction for SoftEnd {
+    fn num_outputs(&self) -> usize {
+        4
+    }
+    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        a: &ocp_core::BoundaryArgs<'_, D>,
+        out: &mut [D],
+    ) {
+        let (q, v) = self.layout.q_v(&self.model, a.endpoints[0].x, a.p);
+        let r = self.model.contact_point(self.contact, &q);
+        let w = self.model.contact_velocity(self.contact, &q, &v);
+        out[0] = r[0] - self.floor.x(a.p)
+            + if self.minus_stride {
+                a.p[0] + a.p[1]
+            } else {
+                D::zero()
+            };
+        out[1] = r[1];
+        out[2] = w[0];
+        out[3] = w[1];
+    }
+}
+
+/// The swing on the crutches alone: from the lift-off state of the first
+/// double support alone (fixed), to a touchdown of the feet at rest at
+/// L1 + L2 (L2 free); minimise ∫τ² / (L1 + L2).
+fn swing_subproblem(
+    model: &Arc<CrutchModel>,
+    cfg: &RunConfig,
+    settings: &SolveSettings,
+    l1: f64,
+    n: usize,
+    ds1: &ocp_core::Solution,
+) -> ocp_core::Solution {
+    use crutch_model::model::Phase;
+    use crutch_model::styles::{layout_of, parts, phase_guess_from_angles, piecewise_angles};
+    use ocp_core::{Endpoint, Event, ProblemGuess};
+    let env = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let l2g = env("SW_L2", 0.3);
+    let (mut pb, layout, idx) = single_support_problem(
+        model,
+        &cfg.gait.bounds,
+        Phase::SwingOnCrutches,
+        [l1, l1],
+        cfg.gait.bounds.l2_m,
+        n,
+    )
+    .expect("swing problem");
+    // start: the double support's end state in this phase's coordinates
+    let ph = &ds1.phases[0];
+    let last = ph.tau.len() - 1;
+    let ds_layout = layout_of(Phase::DoubleSupport1, parts::Formulation::Partitioned);
+    let (q0, v0) = ds_layout.q_v(
+        model,
+        &ph.states[last],
+        &[ds1.parameters[0], ds1.parameters[1], ph.duration],
+    );
+    let x0 = layout.states_from(&q0, &v0);
+    pb.add_event(Event::equality(
+        "start at the lift-off state",
+        vec![Endpoint::start(idx)],
+        FixedStart { x0: x0.clone() },
+    ));
+    pb.add_event(Event::equality(
+        "feet touch down at rest",
+        vec![Endpoint::end(idx)],
+        SoftEnd {
+            model: model.clone(),
+            layout: layout.clone(),
+            contact: Contact::Foot,
+            floor: parts::FloorPoint::Stride,
+            minus_stride: false,
+        },
+    ));
+    let mg = model.derived.m * model.derived.g;
+    let t3 = env("SW_T", 0.8);
+    let end = model
+        .double_contact_pose(
+            env("SW_PHI", -20.0).to_radians(),
+            l1 + l2g,
+            l1,
+            Contact::Tip,
+            [-0.3, 0.4],
+        )
+        .expect("closed end pose");
+    let a0 = [q0[2], q0[3], q0[4]];
+    let a1 = [end[2], end[3], end[4]];
+    let mid = [0.0, (-30.0f64).to_radians(), 0.0];
+    let p = [l1, l2g, t3];
+    let g = phase_guess_from_angles(model, &layout, &p, t3, &[0.0, mg], |t| {
+        piecewise_angles(&[a0, mid, a1], t3, t)
+    });
+    let guess = ProblemGuess {
+        phases: vec![g],
+        parameters: Some(p.to_vec()),
+        event_variables: vec![None; pb.events().len()],
+    };
+    let opts = ocp_core::SolveOptions {
+        transcription: settings.transcription,
+        nlp: settings.nlp.clone(),
+    };
+    let sol = pb
+        .solve(&ocp_core::Guess::Given(guess), &opts)
+        .expect("solve");
+    let ph = &sol.phases[0];
+    println!(
+        "swing alone from the DS1 lift-off: {:?}, ∫τ² = {:.1}, T3 = {:.3} s, L2 = {:.3} m, iterations {}",
+        sol.status, ph.integrals[0], ph.duration, sol.parameters[1], sol.iterations
+    );
+    if !sol.status.is_success() {
+        print_solution_violations(&pb, settings, &sol, 10);
+    }
+    sol
+}
+
+/// A chain of single-phase solves that closes a four-phase cycle: DS1
+/// alone → swing from its lift-off to a foot touchdown at rest → DS2 from
+/// there to the crutch lift-off → stance on the feet from there to DS1's
+/// start (both ends fixed). Returns the four solutions in cycle order
+/// (ph1, ph2, ph3, ph4) and L2, or `None` at the first failure.
+fn chain(
+    model: &Arc<CrutchModel>,
+    cfg: &RunConfig,
+    settings: &SolveSettings,
+    l1: f64,
+    l2: f64,
+    n: usize,
+    nds: usize,
+) -> Option<(Vec<ocp_core::Solution>, f64)> {
+    use crutch_model::model::Phase;
+    use crutch_model::styles::four_phase::{DoubleSupportGuess, double_support_alone};
+    use crutch_model::styles::{phase_guess_from_angles, piecewise_angles};
+    use ocp_core::{Endpoint, Event, ProblemGuess};
+    let env = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let so = ocp_core::SolveOptions {
+        transcription: settings.transcription,
+        nlp: settings.nlp.clone(),
+    };
+    let bounds = &cfg.gait.bounds;
+    // 1. DS1 alone
+    let (pb, g) = double_support_alone(
+        model,
+        bounds,
+        Phase::DoubleSupport1,
+        l1,
+        l2,
+        nds,
+        bounds.double_support_s[1],
+        DoubleSupportGuess {
+            theta_end_rad: env("DS1_TH", -5.0).to_radians(),
+            thetad_rad_per_s: env("DS1_THD", -2.0),
+            duration_s: 0.15,
+        },
+    )
+    .ok()?;
+    let d1 = pb.solve(&ocp_core::Guess::Given(g), &so).ok()?;
+    println!(
+        "    chain: DS1 {:?} T = {:.3}",
+        d1.status, d1.phases[0].duration
+    );
+    if !d1.status.is_success() {
+        return None;
+    }
+    // 2., 3. swing, DS2
+    let (sw, d2, l2) = swing_and_ds2(model, cfg, settings, l1, n, nds, &d1)?;
+    // 4. stance on the feet from DS2's end (shifted) to DS1's start
+    let (q4, v4) = end_q_v(model, Phase::DoubleSupport2, &d2, true);
+    let (q2, v2) = end_q_v(model, Phase::DoubleSupport1, &d1, false);
+    let (mut pb, layout, idx) =
+        single_support_problem(model, bounds, Phase::StanceOnFeet, [l1, l1], [l2, l2], n)?;
+    pb.add_event(Event::equality(
+        "start",
+        vec![Endpoint::start(idx)],
+        FixedStart {
+            x0: layout.states_from(&q4, &v4),
+        },
+    ));
+    pb.add_event(Event::equality(
+        "end",
+        vec![Endpoint::end(idx)],
+        FixedStart {
+            x0: layout.states_from(&q2, &v2),
+        },
+    ));
+    let mg = model.derived.m * model.derived.g;
+    let t1 = env("T1", 0.8);
+    let p = [l1, l2, t1];
+    let (a0, a1) = ([q4[2], q4[3], q4[4]], [q2[2], q2[3], q2[4]]);
+    let mid = [0.0, (-5.0f64).to_radians(), 0.0];
+    let g = phase_guess_from_angles(model, &layout, &p, t1, &[0.0, mg], |t| {
+        piecewise_angles(&[a0, mid, a1], t1, t)
+    });
+    let guess = ProblemGuess {
+        phases: vec![g],
+        parameters: Some(p.to_vec()),
+        event_variables: vec![None; pb.events().len()],
+    };
+    let p1 = pb.solve(&ocp_core::Guess::Given(guess), &so).ok()?;
+    println!(
+        "    chain: stance {:?} T = {:.3} ∫τ² = {:.1}",
+        p1.status, p1.phases[0].duration, p1.phases[0].integrals[0]
+    );
+    if !p1.status.is_success() {
+        print_solution_violations(&pb, settings, &p1, 4);
+        println!(
+            "    chain: DS2 ends at θ = {:.1}°, DS1 starts at θ = {:.1}°",
+            q4[4].to_degrees(),
+            q2[4].to_degrees()
+        );
+        if std::env::var("CHAIN_STRICT").is_ok() {
+            return None;
+        }
+    }
+    Some((vec![p1, d1, sw, d2], l2))
+}
+
+/// A cycle chained phase by phase, with the only mismatch at the cycle's
+/// closure: stance on the feet from a crutch lift-off at rest at −L2 to a
+/// crutch touchdown at rest at L1 (both ends otherwise free), DS1 from there
+/// to the feet's lift-off, the swing from there to a foot touchdown at rest
+/// (L2 free), DS2 from there to the crutch lift-off.
+#[allow(clippy::too_many_arguments)]
+fn chain_forward(
+    model: &Arc<CrutchModel>,
+    cfg: &RunConfig,
+    settings: &SolveSettings,
+    l1: f64,
+    l2: f64,
+    n: usize,
+    nds: usize,
+    two: &crutch_model::gait::GaitResult,
+) -> Option<(Vec<ocp_core::Solution>, f64)> {
+    use crutch_model::model::Phase;
+    use crutch_model::styles::parts;
+    use ocp_core::{Endpoint, Event, ProblemGuess};
+    let so = ocp_core::SolveOptions {
+        transcription: settings.transcription,
+        nlp: settings.nlp.clone(),
+    };
+    let bounds = &cfg.gait.bounds;
+    // 1. stance: guess = the two-phase stance
+    let (mut pb, layout, idx) =
+        single_support_problem(model, bounds, Phase::StanceOnFeet, bounds.l1_m, [l2, l2], n)?;
+    pb.add_event(Event::equality(
+        "crutch lift-off at rest",
+        vec![Endpoint::start(idx)],
+        SoftEnd {
+            model: model.clone(),
+            layout: layout.clone(),
+            contact: Contact::Tip,
+            floor: parts::FloorPoint::L1,
+            minus_stride: true,
+        },
+    ));
+    pb.add_event(Event::equality(
+        "crutch touchdown at rest",
+        vec![Endpoint::end(idx)],
+        SoftEnd {
+            model: model.clone(),
+            layout: layout.clone(),
+            contact: Contact::Tip,
+            floor: parts::FloorPoint::L1,
+            minus_stride: false,
+        },
+    ));
+    let ph = &two.solution.phases[0];
+    let g = solved_phase_guess(&two.solution, 0);
+    let guess = ProblemGuess {
+        phases: vec![g],
+        parameters: Some(vec![l1, l2, ph.duration]),
+        event_variables: vec![None; pb.events().len()],
+    };
+    let p1 = pb.solve(&ocp_core::Guess::Given(guess), &so).ok()?;
+    println!(
+        "    forward chain: stance {:?} T = {:.3} ∫τ² = {:.1} L1 = {:.3}",
+        p1.status, p1.phases[0].duration, p1.phases[0].integrals[0], p1.parameters[0]
+    );
+    if !p1.status.is_success() {
+        return None;
+    }
+    let l1 = p1.parameters[0];
+    // 2. DS1 from the stance's end
+    let (q1, v1) = end_q_v(model, Phase::StanceOnFeet, &p1, true);
+    let d1 = double_support_from(
+        model,
+        bounds,
+        Phase::DoubleSupport1,
+        l1,
+        l2,
+        nds,
+        (q1[4], v1[4]),
+        0.05,
+        &so,
+    )?;
+    // 3., 4. swing, DS2
+    let (sw, d2, l2) = swing_and_ds2(model, cfg, settings, l1, n, nds, &d1)?;
+    let (q4, _) = end_q_v(model, Phase::DoubleSupport2, &d2, true);
+    let (q0, _) = end_q_v(model, Phase::StanceOnFeet, &p1, false);
+    println!(
+        "    forward chain: closure mismatch of the angles: {:.1}°, {:.1}°, {:.1}°",
+        (q4[2] - q0[2]).to_degrees(),
+        (q4[3] - q0[3]).to_degrees(),
+        (q4[4] - q0[4]).to_degrees()
+    );
+    Some((vec![p1, d1, sw, d2], l2))
+}
+
+/// A double support from a fixed start `(θ, θ̇)` to the lift-off; `None`
+/// unless it solves.
+#[allow(clippy::too_many_arguments)]
+fn double_support_from(
+    model: &Arc<CrutchModel>,
+    bounds: &crutch_model::config::Bounds,
+    phase: crutch_model::model::Phase,
+    l1: f64,
+    l2: f64,
+    nds: usize,
+    start: (f64, f64),
+    duration: f64,
+    so: &ocp_core::SolveOptions,
+) -> Option<ocp_core::Solution> {
+    use crutch_model::styles::four_phase::{DoubleSupportGuess, double_support_alone};
+    use ocp_core::{Endpoint, Event};
+    let (th, thd) = start;
+    let (mut pb, mut g) = double_support_alone(
+        model,
+        bounds,
+        phase,
+        l1,
+        l2,
+        nds,
+        bounds.double_support_s[1],
+        DoubleSupportGuess {
+            theta_end_rad: th + thd * duration,
+            thetad_rad_per_s: thd,
+            duration_s: duration,
+        },
+    )
+    .ok()?;
+    pb.add_event(Event::equality(
+        "fixed start",
+        vec![Endpoint::start(0)],
+        FixedStart { x0: vec![th, thd] },
+    ));
+    g.event_variables.push(None);
+    let sol = pb.solve(&ocp_core::Guess::Given(g), so).ok()?;
+    let ph = &sol.phases[0];
+    println!(
+        "    {phase:?} from θ = {:.1}°: {:?}, T = {:.3} s, θ at the end {:.1}°",
+        th.to_degrees(),
+        sol.status,
+        ph.duration,
+        ph.states.last()?[0].to_degrees()
+    );
+    sol.status.is_success().then_some(sol)
+}
+
+/// The swing on the crutches from `d1`'s lift-off to a foot touchdown at
+/// rest, then the second double support from there to the crutch
+/// lift-off: `(swing, DS2, L2)`, or `None` unless both solve.
+fn swing_and_ds2(
+    model: &Arc<CrutchModel>,
+    cfg: &RunConfig,
+    settings: &SolveSettings,
+    l1: f64,
+    n: usize,
+    nds: usize,
+    d1: &ocp_core::Solution,
+) -> Option<(ocp_core::Solution, ocp_core::Solution, f64)> {
+    use crutch_model::model::Phase;
+    let so = ocp_core::SolveOptions {
+        transcription: settings.transcription,
+        nlp: settings.nlp.clone(),
+    };
+    let sw = swing_subproblem(model, cfg, settings, l1, n, d1);
+    if !sw.status.is_success() {
+        return None;
+    }
+    let l2 = sw.parameters[1];
+    let (q3, v3) = end_q_v(model, Phase::SwingOnCrutches, &sw, true);
+    let d2 = double_support_from(
+        model,
+        &cfg.gait.bounds,
+        Phase::DoubleSupport2,
+        l1,
+        l2,
+        nds,
+        (q3[4], v3[4]),
+        0.1,
+        &so,
+    )?;
+    Some((sw, d2, l2))
+}
+
+/// A single-support `phase` alone, with L1 and L2 in the given ranges [m]:
+/// the problem, the phase's layout and its index.
+fn single_support_problem(
+    model: &Arc<CrutchModel>,
+    bounds: &crutch_model::config::Bounds,
+    phase: crutch_model::model::Phase,
+    l1: [f64; 2],
+    l2: [f64; 2],
+    n: usize,
+) -> Option<(
+    ocp_core::Problem,
+    crutch_model::styles::parts::Layout,
+    usize,
+)> {
+    use crutch_model::styles::{add_contact_phase, layout_of, parts};
+    use ocp_core::{Problem, Variable};
+    let mut pb = Problem::new(format!("{phase:?} alone"));
+    pb.add_parameter(Variable::new("L1").bounds(l1[0], l1[1]).nominal(1.0));
+    pb.add_parameter(Variable::new("L2").bounds(l2[0], l2[1]).nominal(1.0));
+    let layout = layout_of(phase, parts::Formulation::Partitioned);
+    let idx = add_contact_phase(
+        &mut pb,
+        model,
+        &format!("{phase:?}"),
+        &layout,
+        n,
+        bounds.single_support_s,
+        bounds,
+        0.0,
+        None,
+    )
+    .ok()?;
+    pb.set_objective(
+        vec![],
+        parts::EffortPerDistance {
+            phases: 1,
+            scale: 1e-4,
+        },
+    );
+    Some((pb, layout, idx))
+}
+
+/// (q, q̇) at the start or end of a solved single-phase problem of `phase`
+/// with parameters [L1, L2, …].
+fn end_q_v(
+    model: &CrutchModel,
+    phase: crutch_model::model::Phase,
+    s: &ocp_core::Solution,
+    end: bool,
+) -> ([f64; 5], [f64; 5]) {
+    let layout = crutch_model::styles::layout_of(
+        phase,
+        crutch_model::styles::parts::Formulation::Partitioned,
+    );
+    let ph = &s.phases[0];
+    let i = if end { ph.tau.len() - 1 } else { 0 };
+    let mut p = s.parameters.clone();
+    p.push(ph.duration);
+    layout.q_v(model, &ph.states[i], &p)
+}
+
+/// The `count` largest constraint violations of `pb` at the solution `sol`.
+fn print_solution_violations(
+    pb: &ocp_core::Problem,
+    settings: &SolveSettings,
+    sol: &ocp_core::Solution,
+    count: usize,
+) {
+    match pb.transcribe(
+        &pb.meshes(),
+        settings.transcription,
+        &ocp_core::Guess::Solution(Box::new(sol.clone())),
+    ) {
+        Ok(nlp) => print_violations(&nlp, count),
+        Err(e) => println!("    (no transcription: {e})"),
+    }
 }

@@ -473,7 +473,7 @@ impl FourPhase {
 
 /// The guess of one phase from a solved phase `k` of `sol`: its states,
 /// controls and algebraics on its own time grid.
-fn solved_phase_guess(sol: &ocp_core::Solution, k: usize) -> ocp_core::PhaseGuess {
+pub fn solved_phase_guess(sol: &ocp_core::Solution, k: usize) -> ocp_core::PhaseGuess {
     use ocp_core::Trajectory;
     let ph = &sol.phases[k];
     let times: Vec<f64> = ph.tau.iter().map(|t| t * ph.duration).collect();
