@@ -34,7 +34,7 @@
 //! - `CHAIN=1` builds the guess by solving the phases one by one (DS1
 //!   alone, the swing from its lift-off, DS2 from the swing's end, the stance
 //!   between them with both ends fixed); `FORWARD=1` chains from a free
-//!   stance instead;
+//!   stance instead (`FWD_THMIN`: lower bound of its final θ [deg], −3);
 //! - output: `DIAG=1` lists the largest violations after a failure;
 //!   `SCAN_STEPS=1` scans the zero-force states over (L1, L2); `SUB=1`
 //!   solves the first double support alone instead (`SUB2=1`: the second;
@@ -925,6 +925,20 @@ fn chain_forward(
             minus_stride: false,
         },
     ));
+    // the stance must end early enough for the first double support to
+    // reach a lift-off state (θ ≥ FWD_THMIN)
+    let th_min = std::env::var("FWD_THMIN")
+        .ok()
+        .and_then(|v| v.parse::<f64>().ok())
+        .unwrap_or(-3.0)
+        .to_radians();
+    pb.add_event(Event::new(
+        "stance ends with θ ≥ θ_min",
+        vec![Endpoint::end(idx)],
+        StateComponent { index: 2 },
+        vec![th_min],
+        vec![f64::INFINITY],
+    ));
     let ph = &two.solution.phases[0];
     let g = solved_phase_guess(&two.solution, 0);
     let guess = ProblemGuess {
@@ -1129,5 +1143,23 @@ fn print_solution_violations(
     ) {
         Ok(nlp) => print_violations(&nlp, count),
         Err(e) => println!("    (no transcription: {e})"),
+    }
+}
+
+/// One state of the event's single endpoint.
+struct StateComponent {
+    index: usize,
+}
+
+impl ocp_core::BoundaryFunction for StateComponent {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        a: &ocp_core::BoundaryArgs<'_, D>,
+        out: &mut [D],
+    ) {
+        out[0] = a.endpoints[0].x[self.index];
     }
 }
