@@ -360,6 +360,38 @@ fn full_formulation_drift_is_flagged() {
     assert!(!r.checks.all_passed);
 }
 
+/// Under mesh continuation (20 → 40 → 80 → 160 intervals) the
+/// full-coordinate formulation converges on every mesh, its drift falls
+/// below the checks' tolerance on the finest mesh only, and J there is the
+/// partitioned optimum (CasADi + IPOPT, N = 160: 1039.17) to 1e-3.
+#[test]
+fn full_formulation_converges_to_the_partitioned_optimum() {
+    let _serial = serial();
+    let opts = StyleOptions {
+        intervals: 20,
+        formulation: Formulation::Full,
+        ..Default::default()
+    };
+    let r = solve(
+        &opts,
+        &TwoPhase,
+        &settings(TranscriptionKind::HermiteSimpson, vec![20, 40, 80, 160]),
+    );
+    report("full, continuation", &r);
+    for h in &r.mesh_history {
+        println!("  N = {}: {} J = {:.3}", h.intervals, h.status, h.objective);
+        assert_eq!(h.status, "Success", "N = {}", h.intervals);
+    }
+    assert_eq!(r.mesh_history.len(), 4);
+    assert!(r.checks.all_passed, "{:?}", r.checks.drift);
+    let j_ref = 1039.17;
+    assert!(
+        (r.metrics.objective - j_ref).abs() / j_ref < 1e-3,
+        "J = {}",
+        r.metrics.objective
+    );
+}
+
 /// Each double support alone (four-bar minimal coordinates, L1, L2 from
 /// the two-phase optimum, free initial state) ends in a lift-off: `Success`,
 /// the opening contact's force is zero at the end, the other contact pushes
