@@ -30,7 +30,8 @@
 //! - solver and problem: `ADAPTIVE=1` (adaptive μ), `MAXIT`, `KB=1` (the
 //!   keep-both impact touchdown), `GUESS_DS` (double-support guess
 //!   duration), `CLOSURE` (cycle-closure tolerance for all steps), `SS_MIN`
-//!   (lower single-support duration bound);
+//!   (lower single-support duration bound), `L1_MIN`, `L2_MIN` (lower
+//!   step-length bounds [m]);
 //! - `CHAIN=1` builds the guess by solving the phases one by one (DS1
 //!   alone, the swing from its lift-off, DS2 from the swing's end, the stance
 //!   between them with both ends fixed); `FORWARD=1` chains from a free
@@ -85,6 +86,12 @@ fn main() {
     }
     if let Some(t) = ss_max {
         cfg.gait.bounds.single_support_s[1] = t;
+    }
+    if let Ok(t) = std::env::var("L1_MIN") {
+        cfg.gait.bounds.l1_m[0] = t.parse().expect("L1_MIN");
+    }
+    if let Ok(t) = std::env::var("L2_MIN") {
+        cfg.gait.bounds.l2_m[0] = t.parse().expect("L2_MIN");
     }
     if let Ok(t) = std::env::var("SS_MIN") {
         cfg.gait.bounds.single_support_s[0] = t.parse().expect("SS_MIN");
