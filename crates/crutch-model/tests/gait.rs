@@ -20,17 +20,22 @@ use rand::{Rng, SeedableRng};
 
 const CASADI_J40: f64 = 1037.79;
 
-/// The solves of this file run one at a time. Measured 18:05: with two
-/// solves running concurrently in one process (the test harness's threads,
-/// sharing rayon's pool) some solves converge to wrong points (J = 275,
-/// clearance violated by 1.8 cm) that the same solve alone never reaches —
-/// a thread-safety problem below this crate (ocp-core's parallel evaluation
-/// or autodiff-dyn's per-thread buffers), reported to the lead; serialised
-/// here so the tests check this crate.
+/// The solves of this file run one at a time unless `NO_SERIAL` is set.
+/// Measured 18:05 (first session): with two solves running concurrently in
+/// one process, a solve once converged to a wrong point (J = 275, clearance
+/// violated by 1.8 cm) that the same solve alone never reaches. It was not
+/// reproduced since: `tests/concurrency.rs` finds concurrent default solves
+/// bitwise equal to the solve alone, and on 2026-12-13 seven runs of this
+/// file with `NO_SERIAL=1` (2 and 4 test threads) gave exactly the serial
+/// results. The serialisation is kept until the cause of that one
+/// observation is known.
 static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+fn serial() -> Option<std::sync::MutexGuard<'static, ()>> {
+    if std::env::var("NO_SERIAL").is_ok() {
+        return None;
+    }
+    Some(SERIAL.lock().unwrap_or_else(|e| e.into_inner()))
 }
 
 fn model() -> Arc<CrutchModel> {
