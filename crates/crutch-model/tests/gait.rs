@@ -532,3 +532,39 @@ fn bad_options_are_errors() {
     let gp = TwoPhase.build(model(), &StyleOptions::default()).unwrap();
     assert!(solve_gait(gp, &s).is_err());
 }
+
+/// nlp-ipm's prediction of singular first inertia trials (on by default)
+/// changes nothing but the number of factorizations: the default two-phase
+/// problem (whose KKT matrix at δ_w = δ_c = 0 is singular in every step for
+/// the unpivoted LDLᵀ and the intranode LBLᵀ) takes the same iterations to
+/// the same optimum with and without it, with fewer factorizations.
+#[test]
+fn singular_first_trial_prediction_saves_factorizations_only() {
+    let _serial = serial();
+    let opts = StyleOptions {
+        intervals: 20,
+        ..Default::default()
+    };
+    let with = solve(
+        &opts,
+        &TwoPhase,
+        &settings(TranscriptionKind::HermiteSimpson, vec![20]),
+    );
+    let mut s = settings(TranscriptionKind::HermiteSimpson, vec![20]);
+    s.nlp.predict_singular_first_trial = false;
+    let without = solve(&opts, &TwoPhase, &s);
+    let (fw, fo) = (
+        with.solution.timings.factorizations,
+        without.solution.timings.factorizations,
+    );
+    println!(
+        "with prediction: {} iterations, {fw} factorizations, J = {:.6}; without: {} iterations, {fo} factorizations, J = {:.6}",
+        with.iterations, with.metrics.objective, without.iterations, without.metrics.objective
+    );
+    assert!(with.success() && without.success());
+    assert_eq!(with.iterations, without.iterations);
+    assert!(
+        (with.metrics.objective - without.metrics.objective).abs() < 1e-9 * with.metrics.objective
+    );
+    assert!(fw < fo, "{fw} vs {fo}");
+}

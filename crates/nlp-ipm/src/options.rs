@@ -122,6 +122,13 @@ pub struct Options {
     pub min_refinement_steps: usize,
     /// Always perturb the constraint block by δ_c (`perturb_always_cd`).
     pub perturb_always_cd: bool,
+    /// Skip the first inertia-correction trial (δ_w = δ_c = 0) when it was
+    /// singular in the two previous steps, starting at IC-2's δ_c instead
+    /// (re-tested every 8th step). The trial sequence and the steps are the
+    /// same as without it; only the factorization that would report the
+    /// singularity is saved. No IPOPT equivalent (MUMPS's pivoting rarely
+    /// meets such singular first trials).
+    pub predict_singular_first_trial: bool,
     /// Keep the per-iteration history in the result.
     pub record_history: bool,
 }
@@ -175,6 +182,7 @@ impl Default for Options {
             max_refinement_steps: 10,
             min_refinement_steps: 1,
             perturb_always_cd: false,
+            predict_singular_first_trial: true,
             record_history: false,
         }
     }

@@ -98,6 +98,12 @@ pub(crate) struct Perturbation {
     tried_dc_retry: bool,
     always_cd: bool,
     mu: f64,
+    /// Consecutive steps whose first trial (δ_w = δ_c = 0) was singular.
+    sing_streak: usize,
+    /// `Options::predict_singular_first_trial`.
+    predict: bool,
+    /// This step skipped the first trial (predicted singular, see `start`).
+    pub predicted: bool,
 }
 
 const DW_MIN: f64 = 1e-20;
@@ -121,12 +127,21 @@ impl Perturbation {
             tried_dc_retry: false,
             always_cd,
             mu: 0.1,
+            sing_streak: 0,
+            predict: true,
+            predicted: false,
         }
     }
     pub fn delta_cd(&self) -> f64 {
         DC_BAR * self.mu.powf(KAPPA_C)
     }
     /// IC-1: start of a step computation.
+    ///
+    /// When the first trial (δ_w = δ_c = 0) was singular in the last two
+    /// steps, it is predicted singular and skipped: the step starts at
+    /// (0, δ̄_c μ^κ_c), which is where IC-2 would continue anyway, so the
+    /// trial sequence and the step are IPOPT's; only the factorization that
+    /// would report the singularity is saved. Every 8th step re-tests it.
     fn start(&mut self, mu: f64) {
         self.mu = mu;
         self.dw = 0.0;
@@ -135,7 +150,23 @@ impl Perturbation {
         } else {
             0.0
         };
+        self.predicted = self.predict
+            && self.dc == 0.0
+            && self.sing_streak >= 2
+            && !self.sing_streak.is_multiple_of(8);
+        if self.predicted {
+            self.dc = self.delta_cd();
+            self.sing_streak += 1;
+        }
         self.tried_dc_retry = false;
+    }
+    /// Record the outcome of an unpredicted first trial (δ_w = δ_c = 0).
+    fn observe_first_trial(&mut self, singular: bool) {
+        if singular {
+            self.sing_streak += 1;
+        } else {
+            self.sing_streak = 0;
+        }
     }
     /// Singular matrix (zero pivot, too few negative eigenvalues, or bad
     /// refinement): IC-2, then the δ_w increase.
@@ -332,7 +363,10 @@ impl Core {
             theta_max: f64::INFINITY,
             theta_min: 0.0,
             ls_initialized: false,
-            pert: Perturbation::new(always_cd),
+            pert: Perturbation {
+                predict: opts.predict_singular_first_trial,
+                ..Perturbation::new(always_cd)
+            },
             tiny_step_flag: false,
             last_tiny: false,
             trial_derivs_valid: false,
@@ -550,6 +584,7 @@ impl Core {
         self.pert.start(self.mu);
         self.kkt.shift_value = self.pert.delta_cd();
         let mut bad_refinement = 0;
+        let mut first = !self.pert.predicted && self.pert.dc == 0.0;
         loop {
             self.kkt.fill(
                 Some(&self.hess),
@@ -561,6 +596,13 @@ impl Core {
             let t = Instant::now();
             let outcome = self.kkt.factor();
             self.t_factor += t.elapsed().as_secs_f64();
+            if first {
+                first = false;
+                self.pert.observe_first_trial(matches!(
+                    outcome,
+                    FactorOutcome::Singular | FactorOutcome::TooFewNegative
+                ));
+            }
             let ok = match outcome {
                 FactorOutcome::Ok => {
                     let ratio = self.solve_with_refinement();
@@ -1053,11 +1095,13 @@ fn timings<P: NlpProblem + ?Sized>(
     pd: &ProblemData<'_, P>,
     sh: &Shared,
     core_t: (f64, f64),
+    factorizations: usize,
 ) -> Timings {
     Timings {
         total: sh.start.elapsed().as_secs_f64(),
         evaluation: pd.eval_secs,
         factorization: sh.t_factor + core_t.0,
+        factorizations,
         solve: sh.t_solve + core_t.1,
         symbolic: sh.t_symbolic,
     }
@@ -1090,7 +1134,7 @@ fn trivial_result<P: NlpProblem + ?Sized>(
         nlp_error: f64::NAN,
         mu: 0.0,
         evaluations: pd.counts.clone(),
-        timings: timings(pd, sh, (0.0, 0.0)),
+        timings: timings(pd, sh, (0.0, 0.0), 0),
         history: sh.history.clone(),
     }
 }
@@ -1127,7 +1171,12 @@ fn build_result<P: NlpProblem + ?Sized>(
         nlp_error: e0,
         mu: core.mu,
         evaluations: pd.counts.clone(),
-        timings: timings(pd, sh, (core.t_factor, core.t_solve)),
+        timings: timings(
+            pd,
+            sh,
+            (core.t_factor, core.t_solve),
+            core.kkt.n_ldlt + core.kkt.n_lblt,
+        ),
         history: sh.history.clone(),
     }
 }
