@@ -34,7 +34,8 @@
 //!   step-length bounds [m]);
 //! - `CHAIN=1` builds the guess by solving the phases one by one (DS1
 //!   alone, the swing from its lift-off, DS2 from the swing's end, the stance
-//!   between them with both ends fixed); `FORWARD=1` chains from a free
+//!   between them with both ends fixed; `DS1_START_MAX` [deg] bounds the
+//!   first double support's initial θ); `FORWARD=1` chains from a free
 //!   stance instead (`FWD_THMIN`: lower bound of its final θ [deg], −3);
 //! - output: `DIAG=1` lists the largest violations after a failure;
 //!   `SCAN_STEPS=1` scans the zero-force states over (L1, L2); `SUB=1`
@@ -822,10 +823,26 @@ fn chain(
         },
     )
     .ok()?;
+    let (mut pb, mut g) = (pb, g);
+    if let Ok(v) = std::env::var("DS1_START_MAX") {
+        // the first double support starts with θ ≤ DS1_START_MAX [deg]
+        let th: f64 = v.parse::<f64>().expect("DS1_START_MAX").to_radians();
+        pb.add_event(Event::new(
+            "DS1 starts with θ ≤ θ_max",
+            vec![Endpoint::start(0)],
+            StateComponent { index: 0 },
+            vec![f64::NEG_INFINITY],
+            vec![th],
+        ));
+        g.event_variables.push(None);
+    }
     let d1 = pb.solve(&ocp_core::Guess::Given(g), &so).ok()?;
     println!(
-        "    chain: DS1 {:?} T = {:.3}",
-        d1.status, d1.phases[0].duration
+        "    chain: DS1 {:?} T = {:.3}, θ {:.1}° → {:.1}°",
+        d1.status,
+        d1.phases[0].duration,
+        d1.phases[0].states[0][0].to_degrees(),
+        d1.phases[0].states.last()?[0].to_degrees()
     );
     if !d1.status.is_success() {
         return None;
