@@ -644,7 +644,7 @@ pub const KEY_DOCS: &[KeyDoc] = &[
     k(
         "gait.touchdown",
         "-",
-        "four-phase strikes: \"soft\" (touchdown at rest, default) or \"keep-both-impact\" (spec form, degenerate)",
+        "four-phase strikes: \"soft\" (touchdown at rest, default) or \"keep-both-impact\" (spec form; almost no feasible interior)",
     ),
     k(
         "gait.touchdown_speed_tolerance_m_per_s",
