@@ -27,7 +27,7 @@
 //!   [deg] and rate of their guesses; `T1`, `T3`: single-support durations);
 //!   `COLD=1` uses the style's key-pose guess; otherwise the guess is the
 //!   two-phase optimum;
-//! - solver and problem: `ADAPTIVE=1` (adaptive μ), `MAXIT`, `KB=1` (the
+//! - solver and problem: `ADAPTIVE=1` (adaptive μ), `MU_INIT`, `MAXIT`, `KB=1` (the
 //!   keep-both impact touchdown), `GUESS_DS` (double-support guess
 //!   duration), `CLOSURE` (cycle-closure tolerance for all steps), `SS_MIN`
 //!   (lower single-support duration bound), `L1_MIN`, `L2_MIN` (lower
@@ -111,6 +111,9 @@ fn main() {
     settings.nlp.print_level = 0;
     if std::env::var("ADAPTIVE").is_ok() {
         settings.nlp.mu_strategy = nlp_ipm::MuStrategy::Adaptive;
+    }
+    if let Ok(m) = std::env::var("MU_INIT") {
+        settings.nlp.mu_init = m.parse().expect("MU_INIT");
     }
     if let Ok(it) = std::env::var("MAXIT") {
         settings.nlp.max_iter = it.parse().expect("MAXIT");
