@@ -135,16 +135,6 @@ pub enum TouchdownKind {
     KeepBothImpact,
 }
 
-impl TouchdownKind {
-    /// Name as in the configuration file.
-    pub fn name(self) -> &'static str {
-        match self {
-            TouchdownKind::Soft => "soft",
-            TouchdownKind::KeepBothImpact => "keep-both-impact",
-        }
-    }
-}
-
 /// Dynamics formulation in collocation, spec §5.3.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]

@@ -301,47 +301,47 @@ fn keep_both_cone_matches_the_impact_map() {
     };
     assert!(!ok(down));
     assert!(c.width_deg < 30.0, "{c:?}");
-    if let Some([lo, hi]) = c.range_deg {
-        let dir = |deg: f64| [deg.to_radians().cos(), deg.to_radians().sin()];
-        let mid = 0.5 * (lo + hi);
-        assert!(ok(dir(mid)), "{c:?}");
-        // the impact map agrees at the mid direction
-        let speed = 0.3;
-        let w = dir(mid);
-        // a velocity with the feet at rest and tip velocity speed·w: solve
-        // for the rates by least squares over the three angular rates
-        let cj_t = md.contact_jacobian(Contact::Tip, &q);
-        let cj_f = md.contact_jacobian(Contact::Foot, &q);
-        // tip velocity of consistent_velocity(rates, Foot) = (C_T[:,2..] − C_F[:,2..]) rates
-        let g = |r: usize, j: usize| cj_t[r][2 + j] - cj_f[r][2 + j];
-        // minimum-norm solution of the 2×3 system G r = speed·w
-        let gg = [
-            [
-                (0..3).map(|j| g(0, j) * g(0, j)).sum::<f64>(),
-                (0..3).map(|j| g(0, j) * g(1, j)).sum::<f64>(),
-            ],
-            [
-                (0..3).map(|j| g(1, j) * g(0, j)).sum::<f64>(),
-                (0..3).map(|j| g(1, j) * g(1, j)).sum::<f64>(),
-            ],
-        ];
-        let det = gg[0][0] * gg[1][1] - gg[0][1] * gg[1][0];
-        let rhs = [speed * w[0], speed * w[1]];
-        let y = [
-            (gg[1][1] * rhs[0] - gg[0][1] * rhs[1]) / det,
-            (-gg[1][0] * rhs[0] + gg[0][0] * rhs[1]) / det,
-        ];
-        let rates = [
-            g(0, 0) * y[0] + g(1, 0) * y[1],
-            g(0, 1) * y[0] + g(1, 1) * y[1],
-            g(0, 2) * y[0] + g(1, 2) * y[1],
-        ];
-        let v = md.consistent_velocity(&q, &rates, Contact::Foot);
-        let wt = md.contact_velocity(Contact::Tip, &q, &v);
-        assert!((wt[0] - rhs[0]).abs() < 1e-12 && (wt[1] - rhs[1]).abs() < 1e-12);
-        let s = analyse_strike(&md, &q, &v, Contact::Tip, Contact::Foot, 0.0).unwrap();
-        assert!(s.keep_both_consistent, "{s:?}");
-        let outside = dir(lo - 1.0);
-        assert!(!ok(outside) || lo - 1.0 < -180.0);
-    }
+    // at this pose the cone is a sliver (measured 0.71°), not empty
+    let [lo, hi] = c.range_deg.expect("a non-empty cone at the §4.3 pose");
+    let dir = |deg: f64| [deg.to_radians().cos(), deg.to_radians().sin()];
+    let mid = 0.5 * (lo + hi);
+    assert!(ok(dir(mid)), "{c:?}");
+    // the impact map agrees at the mid direction
+    let speed = 0.3;
+    let w = dir(mid);
+    // a velocity with the feet at rest and tip velocity speed·w: solve
+    // for the rates by least squares over the three angular rates
+    let cj_t = md.contact_jacobian(Contact::Tip, &q);
+    let cj_f = md.contact_jacobian(Contact::Foot, &q);
+    // tip velocity of consistent_velocity(rates, Foot) = (C_T[:,2..] − C_F[:,2..]) rates
+    let g = |r: usize, j: usize| cj_t[r][2 + j] - cj_f[r][2 + j];
+    // minimum-norm solution of the 2×3 system G r = speed·w
+    let gg = [
+        [
+            (0..3).map(|j| g(0, j) * g(0, j)).sum::<f64>(),
+            (0..3).map(|j| g(0, j) * g(1, j)).sum::<f64>(),
+        ],
+        [
+            (0..3).map(|j| g(1, j) * g(0, j)).sum::<f64>(),
+            (0..3).map(|j| g(1, j) * g(1, j)).sum::<f64>(),
+        ],
+    ];
+    let det = gg[0][0] * gg[1][1] - gg[0][1] * gg[1][0];
+    let rhs = [speed * w[0], speed * w[1]];
+    let y = [
+        (gg[1][1] * rhs[0] - gg[0][1] * rhs[1]) / det,
+        (-gg[1][0] * rhs[0] + gg[0][0] * rhs[1]) / det,
+    ];
+    let rates = [
+        g(0, 0) * y[0] + g(1, 0) * y[1],
+        g(0, 1) * y[0] + g(1, 1) * y[1],
+        g(0, 2) * y[0] + g(1, 2) * y[1],
+    ];
+    let v = md.consistent_velocity(&q, &rates, Contact::Foot);
+    let wt = md.contact_velocity(Contact::Tip, &q, &v);
+    assert!((wt[0] - rhs[0]).abs() < 1e-12 && (wt[1] - rhs[1]).abs() < 1e-12);
+    let s = analyse_strike(&md, &q, &v, Contact::Tip, Contact::Foot, 0.0).unwrap();
+    assert!(s.keep_both_consistent, "{s:?}");
+    let outside = dir(lo - 1.0);
+    assert!(!ok(outside) || lo - 1.0 < -180.0);
 }

@@ -473,23 +473,23 @@ pub fn add_contact_phase(
     let nominal = eom.nominal();
     ph.add_scaled_path_constraint("eom", eom, vec![0.0; n_eom], vec![0.0; n_eom], nominal);
     let nc = layout.contacts.len();
-    let windows: Vec<parts::ReleaseWindow> = match (releasing, clearance_duration_param) {
-        (Some(contact), Some(param)) => vec![parts::ReleaseWindow {
+    let release = match (releasing, clearance_duration_param) {
+        (Some(contact), Some(param)) => Some(parts::ReleaseWindow {
             contact,
             param,
             offset: 0.05 * mg,
             normal_lower: bounds.lambda_y_body_weights[0] * mg,
-        }],
-        _ => vec![],
+        }),
+        _ => None,
     };
-    let nf = FrictionCone::rows(nc, &windows);
+    let nf = FrictionCone::rows(nc, release);
     ph.add_scaled_path_constraint(
         "friction",
         FrictionCone {
             mu: model.params.friction_coefficient,
             contacts: nc,
             offset: layout.num_accels(),
-            windows,
+            release,
         },
         vec![f64::NEG_INFINITY; nf],
         vec![0.0; nf],

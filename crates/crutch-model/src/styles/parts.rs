@@ -102,20 +102,6 @@ impl Layout {
             mode,
         )
     }
-    /// Four-bar: `h²` [m²] of [`CrutchModel::four_bar_pose`] (distance² of
-    /// the shoulder from the hip → tip line; must stay positive). `None`
-    /// for other layouts.
-    pub fn four_bar_margin<D: DualNum<Primitive = f64> + Copy>(
-        &self,
-        model: &CrutchModel,
-        x: &[D],
-        p: &[D],
-    ) -> Option<D> {
-        self.is_four_bar().then(|| {
-            let (foot, tip, mode) = self.four_bar_frame(p);
-            model.four_bar_pose(x[0], foot, tip, mode).1
-        })
-    }
     /// Number of algebraic variables (accelerations + 2 per contact).
     pub fn num_algebraics(&self) -> usize {
         self.num_accels() + 2 * self.contacts.len()
@@ -147,13 +133,26 @@ impl Layout {
         x: &[D],
         p: &[D],
     ) -> ([D; 5], [D; 5]) {
+        let (q, v, _) = self.q_v_margin(model, x, p);
+        (q, v)
+    }
+
+    /// Like [`Layout::q_v`], with the four-bar's closure margin `h²` [m²] of
+    /// [`CrutchModel::four_bar_pose`] (distance² of the shoulder from the
+    /// hip → tip line; must stay positive); `None` for other layouts.
+    pub fn q_v_margin<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        model: &CrutchModel,
+        x: &[D],
+        p: &[D],
+    ) -> ([D; 5], [D; 5], Option<D>) {
         if self.is_four_bar() {
             let (foot, tip, mode) = self.four_bar_frame(p);
-            let (q, _) = model.four_bar_pose(x[0], foot, tip, mode);
+            let (q, h2) = model.four_bar_pose(x[0], foot, tip, mode);
             let v = model.four_bar_velocity(&q, x[1]);
-            return (q, v);
+            return (q, v, Some(h2));
         }
-        match self.formulation {
+        let (q, v) = match self.formulation {
             Formulation::Partitioned => {
                 let anchor = self.contacts[0];
                 let pt = [self.floor[0].x(p), D::zero()];
@@ -168,7 +167,8 @@ impl Layout {
                 v.copy_from_slice(&x[5..10]);
                 (q, v)
             }
-        }
+        };
+        (q, v, None)
     }
 
     /// Full accelerations q̈ from `(q, q̇)` and the algebraics `z`.
@@ -312,17 +312,17 @@ pub struct FrictionCone {
     pub contacts: usize,
     /// Offset of λ in z.
     pub offset: usize,
-    /// End-of-phase windows of contacts that lift off at the end.
-    pub windows: Vec<ReleaseWindow>,
+    /// End-of-phase window of a contact that lifts off at the end.
+    pub release: Option<ReleaseWindow>,
 }
 
 /// End-point window of a contact that lifts off when its phase ends (the
 /// lift-off event imposes `λ = 0` there): its friction-cone rows and its
 /// normal-force row `−λy ≤ 0` get the offset `offset · exp(−((1 − u)/ε)²)`
 /// (u = t/T from the duration copy `p[param]`, ε = [`ENDPOINT_WINDOW`]), so
-/// they hold on every point but the last one. Without it the end point has `λ = 0` as an equality with
-/// `λy ≥ 0` and both cone rows active: an empty interior (MFCQ fails) on
-/// which an interior-point method stalls.
+/// they hold on every point but the last one. Without it the end point has
+/// `λ = 0` as an equality with `λy ≥ 0` and both cone rows active: an empty
+/// interior (MFCQ fails) on which an interior-point method stalls.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ReleaseWindow {
     /// Index of the contact in the layout's contacts.
@@ -337,16 +337,16 @@ pub struct ReleaseWindow {
 }
 
 impl FrictionCone {
-    /// Number of rows: 2 per contact, plus one windowed normal-force row per
-    /// window.
-    pub fn rows(contacts: usize, windows: &[ReleaseWindow]) -> usize {
-        2 * contacts + windows.len()
+    /// Number of rows: 2 per contact, plus the windowed normal-force row of
+    /// a releasing contact.
+    pub fn rows(contacts: usize, release: Option<ReleaseWindow>) -> usize {
+        2 * contacts + usize::from(release.is_some())
     }
 }
 
 impl PhaseFunction for FrictionCone {
     fn num_outputs(&self) -> usize {
-        Self::rows(self.contacts, &self.windows)
+        Self::rows(self.contacts, self.release)
     }
     fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
         for c in 0..self.contacts {
@@ -355,7 +355,7 @@ impl PhaseFunction for FrictionCone {
             out[2 * c] = lx - ly * self.mu;
             out[2 * c + 1] = -lx - ly * self.mu;
         }
-        for (k, r) in self.windows.iter().enumerate() {
+        if let Some(r) = self.release {
             let c = r.contact;
             let ly = a.z[self.offset + 2 * c + 1];
             // phases start at t = 0, so u = t / T
@@ -363,7 +363,7 @@ impl PhaseFunction for FrictionCone {
             let off = (-(w * w) / (ENDPOINT_WINDOW * ENDPOINT_WINDOW)).exp() * r.offset;
             out[2 * c] -= off;
             out[2 * c + 1] -= off;
-            out[2 * self.contacts + k] = -ly + r.normal_lower - off;
+            out[2 * self.contacts] = -ly + r.normal_lower - off;
         }
     }
 }
@@ -371,7 +371,7 @@ impl PhaseFunction for FrictionCone {
 /// Joint angles `[θ − φ (hip flexion), σ − φ (shoulder flexion)]` [rad], and for
 /// the partitioned formulation also `[x, y, ẋ, ẏ]` (dependent coordinates);
 /// for a four-bar also `[σ, φ, σ̇, φ̇, h²]` (the dependent angles and rates,
-/// and the closure margin of [`Layout::four_bar_margin`]).
+/// and the closure margin of [`Layout::q_v_margin`]).
 pub struct Kinematics {
     /// Context.
     pub ctx: Ctx,
@@ -388,7 +388,7 @@ impl PhaseFunction for Kinematics {
         }
     }
     fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
-        let (q, v) = self.layout.q_v(&self.ctx.model, a.x, a.p);
+        let (q, v, margin) = self.layout.q_v_margin(&self.ctx.model, a.x, a.p);
         out[0] = q[4] - q[3];
         out[1] = q[2] - q[3];
         if self.layout.formulation == Formulation::Partitioned {
@@ -397,7 +397,7 @@ impl PhaseFunction for Kinematics {
             out[4] = v[0];
             out[5] = v[1];
         }
-        if let Some(h2) = self.layout.four_bar_margin(&self.ctx.model, a.x, a.p) {
+        if let Some(h2) = margin {
             out[6] = q[2];
             out[7] = q[3];
             out[8] = v[2];
