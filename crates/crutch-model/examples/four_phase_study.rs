@@ -43,12 +43,37 @@
 //!   `SUB_TH`, `SUB_THD`, `SUB_T0`, `SUB_T`: guess and duration bound).
 use std::sync::Arc;
 
-use crutch_model::config::RunConfig;
+use crutch_model::config::{AssemblyMode, RunConfig};
 use crutch_model::gait::{SolveSettings, solve_gait, solve_gait_from, style_options_from};
 use crutch_model::impact::keep_both_cone;
 use crutch_model::model::{Contact, CrutchModel};
 use crutch_model::styles::four_phase::solved_phase_guess;
 use crutch_model::styles::{FourPhase, GaitStyle, TwoPhase};
+
+/// The double supports' assembly modes: `MODES` = two letters, `f`
+/// (shoulder flexed) or `e` (extended), for DS1 and DS2; default: the
+/// configuration's default.
+fn modes() -> [AssemblyMode; 2] {
+    let Ok(m) = std::env::var("MODES") else {
+        return crutch_model::config::DEFAULT_DOUBLE_SUPPORT_MODES;
+    };
+    let pick = |c: char| match c {
+        'f' => AssemblyMode::ShoulderFlexed,
+        'e' => AssemblyMode::ShoulderExtended,
+        _ => panic!("MODES: two letters f|e"),
+    };
+    let c: Vec<char> = m.chars().collect();
+    assert!(c.len() == 2, "MODES: two letters f|e");
+    [pick(c[0]), pick(c[1])]
+}
+
+/// The mode of a double-support phase.
+fn mode_of(phase: crutch_model::model::Phase) -> AssemblyMode {
+    match phase {
+        crutch_model::model::Phase::DoubleSupport2 => modes()[1],
+        _ => modes()[0],
+    }
+}
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -79,6 +104,7 @@ fn main() {
         .next()
         .map(|s| s.parse().expect("T_SS_MAX: a duration in s"));
     let mut cfg = RunConfig::default();
+    cfg.gait.double_support_modes = modes();
     if let Some(t) = ds_max {
         cfg.gait.bounds.double_support_s[1] = t;
     }
@@ -137,6 +163,18 @@ fn main() {
             r2.gait.phases[k]
                 .layout
                 .q_v(&model, &ph.states[last], &r2.solution.parameters);
+        println!(
+            "- {new:?} strike pose (σ, φ, θ) = ({:.1}, {:.1}, {:.1})°: assembly side {:.3} m (mode {})",
+            q[2].to_degrees(),
+            q[3].to_degrees(),
+            q[4].to_degrees(),
+            model.assembly_side(&q),
+            if model.assembly_side(&q) > 0.0 {
+                "+1"
+            } else {
+                "-1"
+            }
+        );
         let c = keep_both_cone(&model, &q, new, old).expect("regular pose");
         let w = model.contact_velocity(new, &q, &v);
         println!(
@@ -158,28 +196,28 @@ fn main() {
             "DS1 (feet at 0, tips at L1; feet open)",
             0.0,
             l1,
-            1.0,
+            modes()[0].sign(),
             Contact::Foot,
         ),
         (
             "DS1 (feet at 0, tips at L1; tip force zero: soft touchdown)",
             0.0,
             l1,
-            1.0,
+            modes()[0].sign(),
             Contact::Tip,
         ),
         (
             "DS2 (tips at L1, feet at L1+L2; tips open)",
             l1 + l2,
             l1,
-            -1.0,
+            modes()[1].sign(),
             Contact::Tip,
         ),
         (
             "DS2 (tips at L1, feet at L1+L2; foot force zero: soft touchdown)",
             l1 + l2,
             l1,
-            -1.0,
+            modes()[1].sign(),
             Contact::Foot,
         ),
     ] {
@@ -216,9 +254,9 @@ fn main() {
                 for j in 0..=16 {
                     let l2 = 0.2 + 0.05 * f64::from(j);
                     let (foot, tip, mode) = if ds1 {
-                        (0.0, l1, 1.0)
+                        (0.0, l1, modes()[0].sign())
                     } else {
-                        (l1 + l2, l1, -1.0)
+                        (l1 + l2, l1, modes()[1].sign())
                     };
                     pairs += 1;
                     let mut found = false;
@@ -283,7 +321,7 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     let mut prev: Option<ocp_core::Solution> = None;
-    for (t, closure, tau) in steps {
+    for (step, (t, closure, tau)) in steps.into_iter().enumerate() {
         let mut o = opts.clone();
         o.touchdown_speed_tolerance_m_per_s = t;
         if let Some(c) = closure {
@@ -301,9 +339,34 @@ fn main() {
         if let Ok(g) = std::env::var("GUESS_DS") {
             o.guess_double_support_s = g.parse().expect("GUESS_DS");
         }
+        // quadratic-penalty closure: the closure rows are left inside a
+        // wide tolerance and ρ Σ r² is added to the cost instead
+        let rho = std::env::var("PENALTY").ok().and_then(|l| {
+            l.split(',')
+                .nth(step)
+                .map(|v| v.parse::<f64>().expect("PENALTY: list of ρ"))
+        });
+        if rho.is_some() {
+            o.cycle_closure_tolerance = 10.0;
+        }
         let mut gp = FourPhase
             .build(model.clone(), &o)
             .expect("four-phase problem");
+        if let Some(rho) = rho.filter(|&r| r > 0.0) {
+            gp.problem.set_objective(
+                vec![ocp_core::Endpoint::end(3), ocp_core::Endpoint::start(0)],
+                PenalizedClosure {
+                    model: model.clone(),
+                    pre: gp.phases[3].layout.clone(),
+                    post: gp.phases[0].layout.clone(),
+                    rho,
+                    base: crutch_model::styles::parts::EffortPerDistance {
+                        phases: 4,
+                        scale: o.cost_scale,
+                    },
+                },
+            );
+        }
         if prev.is_none() && std::env::var("CHAIN").is_ok() {
             let found = if std::env::var("FORWARD").is_ok() {
                 chain_forward(
@@ -353,6 +416,7 @@ fn main() {
                     l2,
                     o.double_support_intervals,
                     o.bounds.double_support_s[1],
+                    mode_of(phase),
                     DoubleSupportGuess {
                         theta_end_rad: th.to_radians(),
                         thetad_rad_per_s: thd,
@@ -459,7 +523,95 @@ fn main() {
                 .map(|i| (i.passed, i.touchdown_speed_m_per_s, i.keep_both_cone_deg))
                 .collect::<Vec<_>>()
         );
+        let gap = closure_gap(&model, &r);
+        println!(
+            "    closure gap (angles [rad], rates [rad/s]): {:.3e} {:?}",
+            gap.iter().map(|g| g * g).sum::<f64>().sqrt(),
+            gap.map(|g| (g * 1e4).round() / 1e4)
+        );
+        if std::env::var("PRINT_ENDS").is_ok() {
+            print_phase_ends(&model, &r);
+        }
         prev = Some(r.solution);
+    }
+}
+
+/// Angles [deg] and rates [deg/s] (σ, φ, θ) at the start and end of every
+/// phase of a result.
+fn print_phase_ends(model: &CrutchModel, r: &crutch_model::gait::GaitResult) {
+    let s = &r.solution;
+    for (k, ph) in s.phases.iter().enumerate() {
+        for (name, i) in [("start", 0), ("end", ph.states.len() - 1)] {
+            let (q, v) = r.gait.phases[k]
+                .layout
+                .q_v(model, &ph.states[i], &s.parameters);
+            println!(
+                "    {} {name}: (σ, φ, θ) = ({:.1}, {:.1}, {:.1})°, rates ({:.0}, {:.0}, {:.0})°/s, (x, y) = ({:.3}, {:.3}) m, τ = {:.0} N m",
+                r.gait.phases[k].name,
+                q[2].to_degrees(),
+                q[3].to_degrees(),
+                q[4].to_degrees(),
+                v[2].to_degrees(),
+                v[3].to_degrees(),
+                v[4].to_degrees(),
+                q[0],
+                q[1],
+                ph.controls[i][0]
+            );
+        }
+    }
+}
+
+/// Stance start minus DS2 end (angles σ, φ, θ and their rates) of a
+/// four-phase result.
+fn closure_gap(model: &CrutchModel, r: &crutch_model::gait::GaitResult) -> [f64; 6] {
+    let s = &r.solution;
+    let (last, first) = (&s.phases[3], &s.phases[0]);
+    let (qa, va) =
+        r.gait.phases[3]
+            .layout
+            .q_v(model, &last.states[last.states.len() - 1], &s.parameters);
+    let (qb, vb) = r.gait.phases[0]
+        .layout
+        .q_v(model, &first.states[0], &s.parameters);
+    [
+        qb[2] - qa[2],
+        qb[3] - qa[3],
+        qb[4] - qa[4],
+        vb[2] - va[2],
+        vb[3] - va[3],
+        vb[4] - va[4],
+    ]
+}
+
+/// The four-phase cost plus `ρ Σ r²`, r = the cycle-closure residual
+/// (angles and rates from the end of DS2 to the start of the stance).
+struct PenalizedClosure {
+    model: Arc<CrutchModel>,
+    pre: crutch_model::styles::parts::Layout,
+    post: crutch_model::styles::parts::Layout,
+    rho: f64,
+    base: crutch_model::styles::parts::EffortPerDistance,
+}
+
+impl ocp_core::BoundaryFunction for PenalizedClosure {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        a: &ocp_core::BoundaryArgs<'_, D>,
+        out: &mut [D],
+    ) {
+        self.base.eval(a, out);
+        let (qa, va) = self.pre.q_v(&self.model, a.endpoints[0].x, a.p);
+        let (qb, vb) = self.post.q_v(&self.model, a.endpoints[1].x, a.p);
+        let mut s = D::zero();
+        for i in 2..5 {
+            let (dq, dv) = (qb[i] - qa[i], vb[i] - va[i]);
+            s += dq * dq + dv * dv;
+        }
+        out[0] += s * self.rho;
     }
 }
 
@@ -595,6 +747,11 @@ fn ds1_subproblem(
         l2,
         n,
         t_max,
+        mode_of(if std::env::var("SUB2").is_ok() {
+            Phase::DoubleSupport2
+        } else {
+            Phase::DoubleSupport1
+        }),
         DoubleSupportGuess {
             theta_end_rad: env("SUB_TH", -5.0).to_radians(),
             thetad_rad_per_s: env("SUB_THD", -2.0),
@@ -717,7 +874,8 @@ fn swing_subproblem(
     // start: the double support's end state in this phase's coordinates
     let ph = &ds1.phases[0];
     let last = ph.tau.len() - 1;
-    let ds_layout = layout_of(Phase::DoubleSupport1, parts::Formulation::Partitioned);
+    let mut ds_layout = layout_of(Phase::DoubleSupport1, parts::Formulation::Partitioned);
+    ds_layout.assembly = mode_of(Phase::DoubleSupport1);
     let (q0, v0) = ds_layout.q_v(
         model,
         &ph.states[last],
@@ -739,6 +897,17 @@ fn swing_subproblem(
             floor: parts::FloorPoint::Stride,
             minus_stride: false,
         },
+    ));
+    pb.add_event(Event::new(
+        "touchdown pose in the second double support's assembly mode",
+        vec![Endpoint::end(idx)],
+        AssemblySide {
+            model: model.clone(),
+            layout: layout.clone(),
+            mode: modes()[1].sign(),
+        },
+        vec![0.0],
+        vec![f64::INFINITY],
     ));
     let mg = model.derived.m * model.derived.g;
     let t3 = env("SW_T", 0.8);
@@ -819,6 +988,7 @@ fn chain(
         l2,
         nds,
         bounds.double_support_s[1],
+        mode_of(Phase::DoubleSupport1),
         DoubleSupportGuess {
             theta_end_rad: env("DS1_TH", -5.0).to_radians(),
             thetad_rad_per_s: env("DS1_THD", -2.0),
@@ -857,13 +1027,15 @@ fn chain(
     let (q2, v2) = end_q_v(model, Phase::DoubleSupport1, &d1, false);
     let (mut pb, layout, idx) =
         single_support_problem(model, bounds, Phase::StanceOnFeet, [l1, l1], [l2, l2], n)?;
-    pb.add_event(Event::equality(
-        "start",
-        vec![Endpoint::start(idx)],
-        FixedStart {
-            x0: layout.states_from(&q4, &v4),
-        },
-    ));
+    if std::env::var("STANCE_FREE_START").is_err() {
+        pb.add_event(Event::equality(
+            "start",
+            vec![Endpoint::start(idx)],
+            FixedStart {
+                x0: layout.states_from(&q4, &v4),
+            },
+        ));
+    }
     pb.add_event(Event::equality(
         "end",
         vec![Endpoint::end(idx)],
@@ -1033,6 +1205,7 @@ fn double_support_from(
         l2,
         nds,
         bounds.double_support_s[1],
+        mode_of(phase),
         DoubleSupportGuess {
             theta_end_rad: th + thd * duration,
             thetad_rad_per_s: thd,
@@ -1145,10 +1318,11 @@ fn end_q_v(
     s: &ocp_core::Solution,
     end: bool,
 ) -> ([f64; 5], [f64; 5]) {
-    let layout = crutch_model::styles::layout_of(
+    let mut layout = crutch_model::styles::layout_of(
         phase,
         crutch_model::styles::parts::Formulation::Partitioned,
     );
+    layout.assembly = mode_of(phase);
     let ph = &s.phases[0];
     let i = if end { ph.tau.len() - 1 } else { 0 };
     let mut p = s.parameters.clone();
@@ -1188,5 +1362,26 @@ impl ocp_core::BoundaryFunction for StateComponent {
         out: &mut [D],
     ) {
         out[0] = a.endpoints[0].x[self.index];
+    }
+}
+
+/// `mode ·` [`CrutchModel::assembly_side`] at the event's single endpoint.
+struct AssemblySide {
+    model: Arc<CrutchModel>,
+    layout: crutch_model::styles::parts::Layout,
+    mode: f64,
+}
+
+impl ocp_core::BoundaryFunction for AssemblySide {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        a: &ocp_core::BoundaryArgs<'_, D>,
+        out: &mut [D],
+    ) {
+        let (q, _) = self.layout.q_v(&self.model, a.endpoints[0].x, a.p);
+        out[0] = self.model.assembly_side(&q) * self.mode;
     }
 }

@@ -135,6 +135,39 @@ pub enum TouchdownKind {
     KeepBothImpact,
 }
 
+/// Assembly mode of a closed four-bar (a double support): the side of the
+/// hip → crutch-tip line the shoulder is on, which is the sign of the
+/// shoulder flexion ψ = σ − φ ([`crate::model::CrutchModel::assembly_side`]).
+/// A closed four-bar has one pose of each mode per leg angle θ, and the mode
+/// cannot change within a double support without passing ψ = 0, where
+/// trunk and crutch are collinear and the four-bar is singular.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum AssemblyMode {
+    /// ψ > 0: arms and crutches forward of the trunk line.
+    ShoulderFlexed,
+    /// ψ < 0: arms and crutches behind the trunk line.
+    ShoulderExtended,
+}
+
+impl AssemblyMode {
+    /// +1 (flexed) or −1 (extended), the `mode` of
+    /// [`crate::model::CrutchModel::four_bar_pose`].
+    pub fn sign(self) -> f64 {
+        match self {
+            AssemblyMode::ShoulderFlexed => 1.0,
+            AssemblyMode::ShoulderExtended => -1.0,
+        }
+    }
+    /// Name as in the configuration.
+    pub fn name(self) -> &'static str {
+        match self {
+            AssemblyMode::ShoulderFlexed => "shoulder-flexed",
+            AssemblyMode::ShoulderExtended => "shoulder-extended",
+        }
+    }
+}
+
 /// Dynamics formulation in collocation, spec §5.3.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
@@ -244,6 +277,12 @@ impl Bounds {
     }
 }
 
+/// Default assembly modes of the two double supports: shoulder flexed in
+/// both, the mode of the two-phase optimum's strike poses (the crutch-strike
+/// pose of the default run has ψ = 13°, the foot-strike pose ψ = 8°).
+pub const DEFAULT_DOUBLE_SUPPORT_MODES: [AssemblyMode; 2] =
+    [AssemblyMode::ShoulderFlexed, AssemblyMode::ShoulderFlexed];
+
 /// Gait options: style, formulation, prescribed speed/stride, bounds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -258,6 +297,9 @@ pub struct GaitConfig {
     /// touching-down contact, per component [m/s] (0: at rest, exact; a
     /// positive value is a relaxation for continuation studies).
     pub touchdown_speed_tolerance_m_per_s: f64,
+    /// Four-phase style: the four-bar assembly mode of the first and the
+    /// second double support.
+    pub double_support_modes: [AssemblyMode; 2],
     /// If set, the average speed (L1 + L2)/(T1 + T3) is fixed to this value [m/s].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub prescribed_speed_m_per_s: Option<f64>,
@@ -275,6 +317,7 @@ impl Default for GaitConfig {
             formulation: FormulationKind::Partitioned,
             touchdown: TouchdownKind::Soft,
             touchdown_speed_tolerance_m_per_s: 0.0,
+            double_support_modes: DEFAULT_DOUBLE_SUPPORT_MODES,
             prescribed_speed_m_per_s: None,
             prescribed_stride_m: None,
             bounds: Bounds::default(),
@@ -640,6 +683,11 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "gait.touchdown_speed_tolerance_m_per_s",
         "m/s",
         "four-phase soft touchdowns: allowed residual contact velocity per component (0 = at rest; > 0 relaxes, for continuation)",
+    ),
+    k(
+        "gait.double_support_modes",
+        "-",
+        "four-phase: four-bar assembly mode of the 1st and 2nd double support, \"shoulder-flexed\" (arms forward of the trunk line) or \"shoulder-extended\"",
     ),
     opt(
         "gait.prescribed_speed_m_per_s",

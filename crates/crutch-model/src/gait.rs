@@ -98,6 +98,7 @@ pub fn style_options_from(cfg: &RunConfig) -> StyleOptions {
         formulation: cfg.gait.formulation,
         touchdown: cfg.gait.touchdown,
         touchdown_speed_tolerance_m_per_s: cfg.gait.touchdown_speed_tolerance_m_per_s,
+        double_support_modes: cfg.gait.double_support_modes,
         intervals: cfg.mesh.schedule().first().copied().unwrap_or(20).max(2),
         bounds: cfg.gait.bounds.clone(),
         prescribed_speed_m_per_s: cfg.gait.prescribed_speed_m_per_s,

@@ -382,6 +382,21 @@ impl CrutchModel {
         (q, h2)
     }
 
+    /// Signed distance [m] of the shoulder from the hip → crutch-tip line at
+    /// `q`, positive on the side of assembly mode +1 of
+    /// [`CrutchModel::four_bar_pose`] (for a closed pose, `mode · h`). Its
+    /// sign tells which assembly mode a pose with both contacts on the floor
+    /// is in; it is zero where trunk and crutch are collinear.
+    pub fn assembly_side<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D; 5]) -> D {
+        let d = &self.derived;
+        let (ss, cs) = q[2].sin_cos();
+        let (sp, cp) = q[3].sin_cos();
+        // S − Hp = l2s (−sin φ, cos φ); T − Hp = (S − Hp) + l1 (sin σ, −cos σ)
+        let w = [-sp * d.l2s, cp * d.l2s];
+        let t = [w[0] + ss * d.l1, w[1] - cs * d.l1];
+        (t[0] * w[1] - t[1] * w[0]) / (t[0] * t[0] + t[1] * t[1]).sqrt()
+    }
+
     /// Velocity of the closed four-bar from the leg rate θ̇: solves
     /// `[C_F; C_T] q̇ = 0` for `(ẋ, ẏ, σ̇, φ̇)` with `q̇₅ = θ̇`. NaN if the
     /// closure Jacobian is singular.

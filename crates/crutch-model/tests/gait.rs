@@ -414,10 +414,23 @@ fn double_supports_alone_end_in_lift_off() {
         transcription: s.transcription,
         nlp: s.nlp.clone(),
     };
-    for (phase, th, thd, floors) in [
+    use crutch_model::config::AssemblyMode;
+    for (phase, mode, th, thd, floors) in [
         // floors in the order of the layout's contacts
-        (Phase::DoubleSupport1, -5.0f64, -2.0, [0.0, l1]),
-        (Phase::DoubleSupport2, 5.0, 0.5, [l1, l1 + l2]),
+        (
+            Phase::DoubleSupport1,
+            AssemblyMode::ShoulderFlexed,
+            -5.0f64,
+            -2.0,
+            [0.0, l1],
+        ),
+        (
+            Phase::DoubleSupport2,
+            AssemblyMode::ShoulderExtended,
+            5.0,
+            0.5,
+            [l1, l1 + l2],
+        ),
     ] {
         let (pb, guess) = double_support_alone(
             &md,
@@ -427,6 +440,7 @@ fn double_supports_alone_end_in_lift_off() {
             l2,
             10,
             1.0,
+            mode,
             DoubleSupportGuess {
                 theta_end_rad: th.to_radians(),
                 thetad_rad_per_s: thd,
@@ -440,7 +454,8 @@ fn double_supports_alone_end_in_lift_off() {
             sol.status, sol.phases[0].duration, sol.phases[0].integrals[0]
         );
         assert!(sol.status.is_success(), "{phase:?}: {:?}", sol.status);
-        let layout = crutch_model::styles::layout_of(phase, Formulation::Partitioned);
+        let mut layout = crutch_model::styles::layout_of(phase, Formulation::Partitioned);
+        layout.assembly = mode;
         let ph = &sol.phases[0];
         let p = [l1, l2, ph.duration];
         let na = layout.num_accels();
@@ -464,6 +479,7 @@ fn double_supports_alone_end_in_lift_off() {
                 if ci == 1 {
                     assert!(z[na + 3] >= -1e-6, "point {k}: λy = {}", z[na + 3]);
                 }
+                assert!(md.assembly_side(&q) * mode.sign() > 0.0, "point {k}");
             }
         }
     }

@@ -379,6 +379,10 @@ fn four_bar_minimal_coordinates() {
         // the other assembly mode is a different pose
         let (q_other, _) = md.four_bar_pose(q0[4], [foot, 0.0], [tip, 0.0], -mode);
         assert!((q_other[3] - q0[3]).abs() > 1e-3);
+        // the assembly side tells the two poses apart: mode · h for each
+        let h = h2.sqrt();
+        assert!((md.assembly_side(&q) - mode * h).abs() < 1e-12);
+        assert!((md.assembly_side(&q_other) + mode * h).abs() < 1e-12);
         let thd = 0.7;
         let v = md.four_bar_velocity(&q, thd);
         assert_eq!(v[4], thd);

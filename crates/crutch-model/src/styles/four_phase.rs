@@ -83,10 +83,12 @@ impl GaitStyle for FourPhase {
             (Phase::SwingOnCrutches, "swing on crutches"),
             (Phase::DoubleSupport2, "double support 2"),
         ];
-        let layouts: Vec<_> = seq
+        let mut layouts: Vec<_> = seq
             .iter()
             .map(|(ph, _)| layout_of(*ph, opts.formulation))
             .collect();
+        layouts[1].assembly = opts.double_support_modes[0];
+        layouts[3].assembly = opts.double_support_modes[1];
         let mut pb = Problem::new("crutch swing-through, four-phase");
         add_step_lengths(&mut pb, opts);
         let mut idx = Vec::new();
@@ -338,8 +340,8 @@ pub struct DoubleSupportGuess {
     pub duration_s: f64,
 }
 
-/// A double support studied alone: `phase` (ph2 or ph4) with L1, L2 fixed,
-/// a free initial state and the lift-off of its first contact at the end
+/// A double support studied alone: `phase` (ph2 or ph4) in the four-bar
+/// assembly mode `assembly`, with L1, L2 fixed, a free initial state and the lift-off of its first contact at the end
 /// (`λ = 0`, [`super::parts::ReleaseWindow`]), minimising `∫τ² dt / (L1 + L2)`
 /// over a duration in `[0.02, max_duration_s]`. Feasible iff the phase can
 /// end in a lift-off, which is what the four-phase style needs; the test
@@ -354,6 +356,7 @@ pub fn double_support_alone(
     l2: f64,
     intervals: usize,
     max_duration_s: f64,
+    assembly: crate::config::AssemblyMode,
     guess: DoubleSupportGuess,
 ) -> Result<(Problem, ProblemGuess), StyleError> {
     use super::parts::{EffortPerDistance, EndpointContactForce};
@@ -368,7 +371,8 @@ pub fn double_support_alone(
     let mut pb = Problem::new(format!("{phase:?} alone"));
     pb.add_parameter(Variable::new("L1").bounds(l1, l1).nominal(1.0));
     pb.add_parameter(Variable::new("L2").bounds(l2, l2).nominal(1.0));
-    let layout = layout_of(phase, super::parts::Formulation::Partitioned);
+    let mut layout = layout_of(phase, super::parts::Formulation::Partitioned);
+    layout.assembly = assembly;
     let opening = phase.contacts()[0];
     let idx = add_contact_phase(
         &mut pb,

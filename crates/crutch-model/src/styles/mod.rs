@@ -95,6 +95,9 @@ pub struct StyleOptions {
     /// touching-down contact, per component [m/s] (0: exact; see
     /// [`parts::TransitionOptions::touchdown_speed_tolerance`]).
     pub touchdown_speed_tolerance_m_per_s: f64,
+    /// Four-phase: four-bar assembly modes of the first and second double
+    /// support.
+    pub double_support_modes: [crate::config::AssemblyMode; 2],
     /// Four-phase: allowed mismatch of the cycle-closing lift-off's angle
     /// [rad] and rate [rad/s] continuity rows (0: a periodic gait). A
     /// continuation aid for finding a first periodic solution.
@@ -137,6 +140,7 @@ impl Default for StyleOptions {
             prescribed_stride_m: None,
             touchdown: crate::config::TouchdownKind::Soft,
             touchdown_speed_tolerance_m_per_s: 0.0,
+            double_support_modes: crate::config::DEFAULT_DOUBLE_SUPPORT_MODES,
             cycle_closure_tolerance: 0.0,
             impulse_friction: true,
             tau_periodic: false,
@@ -688,5 +692,6 @@ pub fn layout_of(phase: Phase, formulation: Formulation) -> Layout {
         formulation,
         contacts: phase.contacts().to_vec(),
         floor: floor_of(phase),
+        assembly: crate::config::AssemblyMode::ShoulderFlexed,
     }
 }

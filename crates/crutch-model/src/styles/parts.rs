@@ -55,6 +55,13 @@ pub struct Layout {
     pub contacts: Vec<Contact>,
     /// Floor position of each contact of `contacts`.
     pub floor: Vec<FloorPoint>,
+    /// Four-bar (double support): its assembly mode; ignored otherwise.
+    #[serde(default = "default_assembly")]
+    pub assembly: crate::config::AssemblyMode,
+}
+
+fn default_assembly() -> crate::config::AssemblyMode {
+    crate::config::AssemblyMode::ShoulderFlexed
 }
 
 impl Layout {
@@ -78,28 +85,23 @@ impl Layout {
             Formulation::Full => 5,
         }
     }
+    /// Four-bar: the sign of its assembly mode (`mode` of
+    /// [`CrutchModel::four_bar_pose`]); `None` for other layouts.
+    pub fn four_bar_mode(&self) -> Option<f64> {
+        self.is_four_bar().then(|| self.assembly.sign())
+    }
     /// Four-bar: feet and tip floor points `[foot, tip]` [m] and the
-    /// assembly mode (+1 if the tips are ahead of the feet).
+    /// assembly mode's sign.
     fn four_bar_frame<D: DualNum<Primitive = f64> + Copy>(&self, p: &[D]) -> ([D; 2], [D; 2], f64) {
         let (fi, ti) = if self.contacts[0] == Contact::Foot {
             (0, 1)
         } else {
             (1, 0)
         };
-        let rank = |f: FloorPoint| match f {
-            FloorPoint::Origin => 0,
-            FloorPoint::L1 => 1,
-            FloorPoint::Stride => 2,
-        };
-        let mode = if rank(self.floor[ti]) > rank(self.floor[fi]) {
-            1.0
-        } else {
-            -1.0
-        };
         (
             [self.floor[fi].x(p), D::zero()],
             [self.floor[ti].x(p), D::zero()],
-            mode,
+            self.assembly.sign(),
         )
     }
     /// Number of algebraic variables (accelerations + 2 per contact).
@@ -612,7 +614,12 @@ pub struct TransitionOptions {
 ///    (2, within ± the tolerance);
 /// 5. impacts: approach `(C_new q̇⁻)_y ≤ 0` (1);
 /// 6. release: old contact separates `(C_old q̇⁺)_y ≥ 0` (1); lift-off: `λ_old⁻ = 0` (2);
-/// 7. optional impulse friction cone (2 per post contact).
+/// 7. optional impulse friction cone (2 per post contact);
+/// 8. strikes into a four-bar: the pre pose is in the four-bar's assembly
+///    mode, `mode · (signed shoulder offset from the hip → tip line) ≥ 0`
+///    (1; [`CrutchModel::assembly_side`]). The strike's position rows close
+///    the four-bar and θ is continuous, but a closed four-bar has two poses
+///    per θ: without this row σ and φ could jump between them at the event.
 pub struct Transition {
     /// Context.
     pub ctx: Ctx,
@@ -674,6 +681,11 @@ impl Transition {
         matches!(self.kind, TransitionKind::SoftStrike { .. })
     }
 
+    /// A strike into a four-bar post layout: its assembly mode.
+    fn strike_mode(&self) -> Option<f64> {
+        self.post.four_bar_mode().filter(|_| self.is_strike())
+    }
+
     fn n_pos(&self) -> usize {
         match self.post.formulation {
             _ if self.post.is_four_bar() => 1,
@@ -730,6 +742,10 @@ impl Transition {
             lo.extend(std::iter::repeat_n(f64::NEG_INFINITY, n));
             up.extend(std::iter::repeat_n(0.0, n));
         }
+        if self.strike_mode().is_some() {
+            lo.push(0.0);
+            up.push(f64::INFINITY);
+        }
         (lo, up)
     }
 
@@ -758,6 +774,9 @@ impl Transition {
         }
         if self.opts.impulse_friction {
             n.extend(std::iter::repeat_n(d.m, 2 * self.impulse_contacts().len()));
+        }
+        if self.strike_mode().is_some() {
+            n.push(d.l2s);
         }
         n
     }
@@ -879,6 +898,9 @@ impl BoundaryFunction for Transition {
                 put(lx - ly * self.opts.mu, out);
                 put(-lx - ly * self.opts.mu, out);
             }
+        }
+        if let Some(mode) = self.strike_mode() {
+            put(m.assembly_side(&qm) * mode, out);
         }
     }
 }
