@@ -617,6 +617,9 @@ impl ocp_core::BoundaryFunction for PenalizedClosure {
 
 /// The largest constraint violations at the last iterate of a failed solve.
 fn violations(r: &crutch_model::gait::GaitResult, settings: &SolveSettings) {
+    for (i, e) in r.gait.problem.events().iter().enumerate() {
+        println!("    event {i}: {}", e.name());
+    }
     let meshes = r.gait.problem.meshes();
     let nlp = r
         .gait
@@ -772,7 +775,17 @@ fn ds1_subproblem(
     let ph = &sol.phases[0];
     let last = ph.tau.len() - 1;
     println!(
-        "DS1 alone (L1 = {l1:.3} m, T ≤ {t_max} s): {:?}, ∫τ² = {:.1}, T = {:.3} s, θ: {:.1}° → {:.1}°, θ̇: {:.2} → {:.2} rad/s, iterations {}",
+        "{} alone ({:?}, L1 = {l1:.3} m, T ≤ {t_max} s): {:?}, ∫τ² = {:.1}, T = {:.3} s, θ: {:.1}° → {:.1}°, θ̇: {:.2} → {:.2} rad/s, iterations {}",
+        if std::env::var("SUB2").is_ok() {
+            "DS2"
+        } else {
+            "DS1"
+        },
+        if std::env::var("SUB2").is_ok() {
+            modes()[1]
+        } else {
+            modes()[0]
+        },
         sol.status,
         ph.integrals[0],
         ph.duration,

@@ -345,3 +345,101 @@ fn keep_both_cone_matches_the_impact_map() {
     let outside = dir(lo - 1.0);
     assert!(!ok(outside) || lo - 1.0 < -180.0);
 }
+
+/// A soft foot touchdown into the second double support: the transition's
+/// assembly-mode row is positive for a pre pose in the layout's mode and
+/// negative for the other closed pose with the same θ (which the θ
+/// continuity row alone would accept), and the mode sign is the sign of
+/// the shoulder flexion σ − φ.
+#[test]
+fn strike_into_double_support_keeps_the_assembly_mode() {
+    use crutch_model::config::AssemblyMode;
+    use crutch_model::model::Phase;
+    use crutch_model::styles::layout_of;
+    use crutch_model::styles::parts::{
+        Ctx, FloorPoint, Formulation, Transition, TransitionKind, TransitionOptions,
+    };
+    use ocp_core::{BoundaryArgs, BoundaryFunction, EndpointArgs};
+    use std::sync::Arc;
+    let md = Arc::new(model(true));
+    let (l1, l2) = (0.465, 0.2);
+    let th = 0.22;
+    for mode in [AssemblyMode::ShoulderFlexed, AssemblyMode::ShoulderExtended] {
+        let pre = layout_of(Phase::SwingOnCrutches, Formulation::Partitioned);
+        let mut post = layout_of(Phase::DoubleSupport2, Formulation::Partitioned);
+        post.assembly = mode;
+        let tr = Transition {
+            ctx: Ctx { model: md.clone() },
+            pre: pre.clone(),
+            post: post.clone(),
+            kind: TransitionKind::SoftStrike {
+                new: Contact::Foot,
+                old: Contact::Tip,
+            },
+            new_floor: FloorPoint::Stride,
+            opts: TransitionOptions {
+                impulse_friction: false,
+                mu: 0.8,
+                shift_stride: false,
+                touchdown_speed_tolerance: 0.0,
+                continuity_tolerance: 0.0,
+            },
+        };
+        let (lo, hi) = tr.bounds();
+        let p = [l1, l2, 0.5];
+        for pre_mode in [1.0, -1.0] {
+            // a closed pose at rest, in the four-bar mode `pre_mode`
+            let (q, h2): ([f64; 5], f64) =
+                md.four_bar_pose(th, [l1 + l2, 0.0], [l1, 0.0], pre_mode);
+            assert!(h2 > 0.0);
+            let flexion = (q[2] - q[3]).sin();
+            assert_eq!(flexion.signum(), pre_mode, "mode = sign of σ − φ");
+            let x_pre = pre.states_from(&q, &[0.0; 5]);
+            let x_post = post.states_from(&q, &[0.0; 5]);
+            let z_pre = vec![0.0; pre.num_algebraics()];
+            let z_post = vec![0.0; post.num_algebraics()];
+            let eps = [
+                EndpointArgs {
+                    x: &x_pre,
+                    u: &[0.0],
+                    z: &z_pre,
+                },
+                EndpointArgs {
+                    x: &x_post,
+                    u: &[0.0],
+                    z: &z_post,
+                },
+            ];
+            let no_integrals: [&[f64]; 0] = [];
+            let args = BoundaryArgs {
+                endpoints: &eps,
+                t0: &[0.0, 0.0],
+                duration: &[0.5, 0.5],
+                integrals: &no_integrals,
+                p: &p,
+                v: &[],
+            };
+            let mut out = vec![0.0; tr.num_outputs()];
+            tr.eval(&args, &mut out);
+            let last = out.len() - 1;
+            // every other row holds (the same θ, both contacts at rest) ...
+            for i in 0..last {
+                assert!(
+                    out[i] >= lo[i] - 1e-9 && out[i] <= hi[i] + 1e-9,
+                    "row {i}: {} in [{}, {}]",
+                    out[i],
+                    lo[i],
+                    hi[i]
+                );
+            }
+            // ... and the mode row decides
+            let consistent = pre_mode == mode.sign();
+            assert_eq!(
+                out[last] >= lo[last],
+                consistent,
+                "{mode:?}, pre mode {pre_mode}"
+            );
+            assert!((out[last].abs() - h2.sqrt()).abs() < 1e-12);
+        }
+    }
+}
