@@ -231,6 +231,18 @@ fn main() {
         }
         println!("  {line}");
     }
+    if let Ok(h) = std::env::var("HALF") {
+        half_cycle(
+            &model,
+            &cfg,
+            &settings,
+            h == "2",
+            n,
+            opts.double_support_intervals,
+            &r2,
+        );
+        return;
+    }
     if std::env::var("SUB").is_ok() {
         ds1_subproblem(&model, &cfg, &settings, l1, l2, n);
         return;
@@ -346,19 +358,33 @@ fn main() {
                 .nth(step)
                 .map(|v| v.parse::<f64>().expect("PENALTY: list of ρ"))
         });
+        // SEAMS=2: the feet's lift-off is a penalised seam too
+        let two_seams = std::env::var("SEAMS").is_ok_and(|v| v == "2");
         if rho.is_some() {
             o.cycle_closure_tolerance = 10.0;
+            if two_seams {
+                o.feet_lift_off_tolerance = 10.0;
+            }
         }
         let mut gp = FourPhase
             .build(model.clone(), &o)
             .expect("four-phase problem");
         if let Some(rho) = rho.filter(|&r| r > 0.0) {
+            use ocp_core::Endpoint;
+            let mut endpoints = vec![Endpoint::end(3), Endpoint::start(0)];
+            let mut seams = vec![(
+                gp.phases[3].layout.clone(),
+                gp.phases[0].layout.clone(),
+            )];
+            if two_seams {
+                endpoints.extend([Endpoint::end(1), Endpoint::start(2)]);
+                seams.push((gp.phases[1].layout.clone(), gp.phases[2].layout.clone()));
+            }
             gp.problem.set_objective(
-                vec![ocp_core::Endpoint::end(3), ocp_core::Endpoint::start(0)],
+                endpoints,
                 PenalizedClosure {
                     model: model.clone(),
-                    pre: gp.phases[3].layout.clone(),
-                    post: gp.phases[0].layout.clone(),
+                    seams,
                     rho,
                     base: crutch_model::styles::parts::EffortPerDistance {
                         phases: 4,
@@ -367,7 +393,16 @@ fn main() {
                 },
             );
         }
-        if prev.is_none() && std::env::var("CHAIN").is_ok() {
+        if prev.is_none() && std::env::var("BACKSIM").is_ok() {
+            let Some((phases, p)) =
+                backsim_guess(&model, &cfg, &settings, &o, l1, l2)
+            else {
+                println!("backward-simulated guess failed");
+                return;
+            };
+            gp.guess.phases = phases;
+            gp.guess.parameters = Some(p);
+        } else if prev.is_none() && std::env::var("CHAIN").is_ok() {
             let found = if std::env::var("FORWARD").is_ok() {
                 chain_forward(
                     &model,
@@ -588,8 +623,11 @@ fn closure_gap(model: &CrutchModel, r: &crutch_model::gait::GaitResult) -> [f64;
 /// (angles and rates from the end of DS2 to the start of the stance).
 struct PenalizedClosure {
     model: Arc<CrutchModel>,
-    pre: crutch_model::styles::parts::Layout,
-    post: crutch_model::styles::parts::Layout,
+    /// (pre, post) layouts of each seam, whose endpoints are listed in pairs.
+    seams: Vec<(
+        crutch_model::styles::parts::Layout,
+        crutch_model::styles::parts::Layout,
+    )>,
     rho: f64,
     base: crutch_model::styles::parts::EffortPerDistance,
 }
@@ -604,12 +642,14 @@ impl ocp_core::BoundaryFunction for PenalizedClosure {
         out: &mut [D],
     ) {
         self.base.eval(a, out);
-        let (qa, va) = self.pre.q_v(&self.model, a.endpoints[0].x, a.p);
-        let (qb, vb) = self.post.q_v(&self.model, a.endpoints[1].x, a.p);
         let mut s = D::zero();
-        for i in 2..5 {
-            let (dq, dv) = (qb[i] - qa[i], vb[i] - va[i]);
-            s += dq * dq + dv * dv;
+        for (k, (pre, post)) in self.seams.iter().enumerate() {
+            let (qa, va) = pre.q_v(&self.model, a.endpoints[2 * k].x, a.p);
+            let (qb, vb) = post.q_v(&self.model, a.endpoints[2 * k + 1].x, a.p);
+            for i in 2..5 {
+                let (dq, dv) = (qb[i] - qa[i], vb[i] - va[i]);
+                s += dq * dq + dv * dv;
+            }
         }
         out[0] += s * self.rho;
     }
@@ -1397,4 +1437,354 @@ impl ocp_core::BoundaryFunction for AssemblySide {
         let (q, _) = self.layout.q_v(&self.model, a.endpoints[0].x, a.p);
         out[0] = self.model.assembly_side(&q) * self.mode;
     }
+}
+
+/// Half a four-phase cycle as one problem (`HALF=1`: stance → DS1,
+/// `HALF=2`: swing → DS2): the single support from a free start, the soft
+/// touchdown into the double support (in its assembly mode), and the
+/// double support's lift-off at the end (λ_open = 0); L1, L2 in their
+/// bounds; minimise ∫τ² / (L1 + L2). Guesses: the single support from the
+/// two-phase optimum `two`, the double support alone (free start) from
+/// `double_support_alone`. Feasible iff that half of the cycle exists at
+/// all with the lift-off and touchdown conditions.
+#[allow(clippy::too_many_arguments)]
+fn half_cycle(
+    model: &Arc<CrutchModel>,
+    cfg: &RunConfig,
+    settings: &SolveSettings,
+    second: bool,
+    n: usize,
+    nds: usize,
+    two: &crutch_model::gait::GaitResult,
+) -> Option<ocp_core::Solution> {
+    use crutch_model::model::Phase;
+    use crutch_model::styles::four_phase::{DoubleSupportGuess, double_support_alone};
+    use crutch_model::styles::parts::{
+        Ctx, EffortPerDistance, EndpointContactForce, FloorPoint, Formulation, Transition,
+        TransitionKind, TransitionOptions,
+    };
+    use crutch_model::styles::{add_contact_phase, layout_of};
+    use ocp_core::{Endpoint, Event, Problem, ProblemGuess, Variable};
+    let env = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let b = &cfg.gait.bounds;
+    let (single, double, new, old, floor) = if second {
+        (
+            Phase::SwingOnCrutches,
+            Phase::DoubleSupport2,
+            Contact::Foot,
+            Contact::Tip,
+            FloorPoint::Stride,
+        )
+    } else {
+        (
+            Phase::StanceOnFeet,
+            Phase::DoubleSupport1,
+            Contact::Tip,
+            Contact::Foot,
+            FloorPoint::L1,
+        )
+    };
+    let so = ocp_core::SolveOptions {
+        transcription: settings.transcription,
+        nlp: settings.nlp.clone(),
+    };
+    let (l1g, l2g) = (two.metrics.step_lengths_m[0], two.metrics.step_lengths_m[1]);
+    // the double support alone, for its guess
+    let (dpb, dg) = double_support_alone(
+        model,
+        b,
+        double,
+        l1g,
+        l2g,
+        nds,
+        b.double_support_s[1],
+        mode_of(double),
+        DoubleSupportGuess {
+            theta_end_rad: env("HALF_TH", if second { 2.0 } else { -5.0 }).to_radians(),
+            thetad_rad_per_s: env("HALF_THD", -2.0),
+            duration_s: 0.15,
+        },
+    )
+    .ok()?;
+    let ds = dpb.solve(&ocp_core::Guess::Given(dg), &so).ok()?;
+    println!(
+        "    half: {double:?} alone {:?}, T = {:.3} s",
+        ds.status, ds.phases[0].duration
+    );
+    let mut pb = Problem::new("half cycle");
+    pb.add_parameter(Variable::new("L1").bounds(b.l1_m[0], b.l1_m[1]).nominal(1.0));
+    pb.add_parameter(Variable::new("L2").bounds(b.l2_m[0], b.l2_m[1]).nominal(1.0));
+    let ls = layout_of(single, Formulation::Partitioned);
+    let mut ld = layout_of(double, Formulation::Partitioned);
+    ld.assembly = mode_of(double);
+    let i0 = add_contact_phase(
+        &mut pb,
+        model,
+        "single support",
+        &ls,
+        n,
+        b.single_support_s,
+        b,
+        0.0,
+        None,
+    )
+    .ok()?;
+    let i1 = add_contact_phase(
+        &mut pb,
+        model,
+        "double support",
+        &ld,
+        nds,
+        b.double_support_s,
+        b,
+        0.0,
+        Some(double.contacts()[0]),
+    )
+    .ok()?;
+    let tr = Transition {
+        ctx: Ctx {
+            model: model.clone(),
+        },
+        pre: ls.clone(),
+        post: ld.clone(),
+        kind: TransitionKind::SoftStrike { new, old },
+        new_floor: floor,
+        opts: TransitionOptions {
+            impulse_friction: false,
+            mu: model.params.friction_coefficient,
+            shift_stride: false,
+            touchdown_speed_tolerance: 0.0,
+            continuity_tolerance: 0.0,
+        },
+    };
+    let (lo, hi) = tr.bounds();
+    let nom = tr.nominal();
+    pb.add_event(
+        Event::new(
+            "soft touchdown",
+            vec![Endpoint::end(i0), Endpoint::start(i1)],
+            tr,
+            lo,
+            hi,
+        )
+        .with_nominal(nom),
+    );
+    pb.add_event(Event::equality(
+        "lift-off",
+        vec![Endpoint::end(i1)],
+        EndpointContactForce {
+            offset: ld.num_accels(),
+        },
+    ));
+    pb.set_objective(
+        vec![],
+        EffortPerDistance {
+            phases: 2,
+            scale: 1e-4,
+        },
+    );
+    let k = usize::from(second);
+    let (t_s, t_d) = (two.solution.phases[k].duration, ds.phases[0].duration);
+    let guess = ProblemGuess {
+        phases: vec![
+            solved_phase_guess(&two.solution, k),
+            solved_phase_guess(&ds, 0),
+        ],
+        parameters: Some(vec![l1g, l2g, t_s, t_d]),
+        event_variables: vec![None; pb.events().len()],
+    };
+    let sol = pb.solve(&ocp_core::Guess::Given(guess), &so).ok()?;
+    println!(
+        "    half cycle {single:?} → {double:?}: {:?}, ∫τ² = {:.1} + {:.1}, T = {:.3} + {:.3} s, L = ({:.3}, {:.3}) m, iterations {}",
+        sol.status,
+        sol.phases[0].integrals[0],
+        sol.phases[1].integrals[0],
+        sol.phases[0].duration,
+        sol.phases[1].duration,
+        sol.parameters[0],
+        sol.parameters[1],
+        sol.iterations
+    );
+    if !sol.status.is_success() {
+        print_solution_violations(&pb, settings, &sol, 8);
+    }
+    Some(sol)
+}
+
+/// A four-phase guess from the two double supports solved alone (free
+/// start, lift-off at the end; L1, L2 fixed) and the two single supports
+/// simulated *backward* in time from each double support's start (RK4 on
+/// the index-1 dynamics, constant τ chosen so that the touching-down
+/// contact's vertical acceleration is `BS_ACC` [m/s², 3] upward at
+/// touchdown, so it approaches the floor from above and arrives at rest).
+/// Durations `BS_T1`, `BS_T3` [s] (0.3). The two lift-off seams do not
+/// match; everything else of the guess is dynamically consistent.
+fn backsim_guess(
+    model: &Arc<CrutchModel>,
+    cfg: &RunConfig,
+    settings: &SolveSettings,
+    o: &crutch_model::styles::StyleOptions,
+    l1: f64,
+    l2: f64,
+) -> Option<(Vec<ocp_core::PhaseGuess>, Vec<f64>)> {
+    use crutch_model::model::Phase;
+    use crutch_model::styles::four_phase::{DoubleSupportGuess, double_support_alone};
+    use crutch_model::styles::layout_of;
+    use crutch_model::styles::parts::Formulation;
+    use ocp_core::{PhaseGuess, Trajectory};
+    let env = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let so = ocp_core::SolveOptions {
+        transcription: settings.transcription,
+        nlp: settings.nlp.clone(),
+    };
+    let b = &cfg.gait.bounds;
+    let ds = |phase: Phase, th: f64, thd: f64| {
+        let (pb, g) = double_support_alone(
+            model,
+            b,
+            phase,
+            l1,
+            l2,
+            o.double_support_intervals,
+            b.double_support_s[1],
+            mode_of(phase),
+            DoubleSupportGuess {
+                theta_end_rad: th.to_radians(),
+                thetad_rad_per_s: thd,
+                duration_s: 0.1,
+            },
+        )
+        .ok()?;
+        let s = pb.solve(&ocp_core::Guess::Given(g), &so).ok()?;
+        println!(
+            "    backsim: {phase:?} alone {:?}, T = {:.3} s, θ {:.1}° → {:.1}°",
+            s.status,
+            s.phases[0].duration,
+            s.phases[0].states[0][0].to_degrees(),
+            s.phases[0].states.last()?[0].to_degrees()
+        );
+        s.status.is_success().then_some(s)
+    };
+    let d1 = ds(
+        Phase::DoubleSupport1,
+        env("DS1_TH", -5.0),
+        env("DS1_THD", -2.0),
+    )?;
+    let d2 = ds(
+        Phase::DoubleSupport2,
+        env("DS2_TH", -5.0),
+        env("DS2_THD", -2.0),
+    )?;
+    let acc = env("BS_ACC", 3.0);
+    let mg = model.derived.m * model.derived.g;
+    // backward simulation of `phase` (anchor contact `anchor`, touching
+    // contact `touch`) from the double support's start
+    let back = |phase: Phase, d: &ocp_core::Solution, dphase: Phase, duration: f64| {
+        let (q0, v0) = end_q_v(model, dphase, d, false);
+        let anchor = phase.contacts()[0];
+        let touch = if anchor == Contact::Foot {
+            Contact::Tip
+        } else {
+            Contact::Foot
+        };
+        let ydd = |q: &[f64; 5], v: &[f64; 5], tau: f64| {
+            let (a, _) = model.constrained_accel(q, v, tau, &[anchor])?;
+            let cj = model.contact_jacobian(touch, q);
+            let bias = model.contact_bias(touch, q, v);
+            Some((0..5).map(|j| cj[1][j] * a[j]).sum::<f64>() + bias[1])
+        };
+        let (y0, y1) = (ydd(&q0, &v0, 0.0)?, ydd(&q0, &v0, 1.0)?);
+        let tau = ((acc - y0) / (y1 - y0)).clamp(o.bounds.tau_nm[0], o.bounds.tau_nm[1]);
+        let steps = 400;
+        let h = -duration / f64::from(steps);
+        let rhs = |z: &[f64; 10]| -> Option<[f64; 10]> {
+            let q: [f64; 5] = z[..5].try_into().ok()?;
+            let v: [f64; 5] = z[5..].try_into().ok()?;
+            let (a, _) = model.constrained_accel(&q, &v, tau, &[anchor])?;
+            let mut dz = [0.0; 10];
+            dz[..5].copy_from_slice(&v);
+            dz[5..].copy_from_slice(&a);
+            Some(dz)
+        };
+        let mut z = [0.0; 10];
+        z[..5].copy_from_slice(&q0);
+        z[5..].copy_from_slice(&v0);
+        let layout = layout_of(phase, Formulation::Partitioned);
+        let mut samples = Vec::new();
+        let mut min_clear = f64::INFINITY;
+        for k in 0..=steps {
+            let q: [f64; 5] = z[..5].try_into().ok()?;
+            let v: [f64; 5] = z[5..].try_into().ok()?;
+            let (a, lam) = model.constrained_accel(&q, &v, tau, &[anchor])?;
+            if k > 0 {
+                min_clear = min_clear.min(model.contact_point(touch, &q)[1]);
+            }
+            samples.push((
+                duration + h * f64::from(k),
+                layout.states_from(&q, &v),
+                layout.algebraics_from(&a, &lam),
+            ));
+            if k == steps {
+                break;
+            }
+            let k1 = rhs(&z)?;
+            let mut t = z;
+            (0..10).for_each(|i| t[i] = z[i] + 0.5 * h * k1[i]);
+            let k2 = rhs(&t)?;
+            (0..10).for_each(|i| t[i] = z[i] + 0.5 * h * k2[i]);
+            let k3 = rhs(&t)?;
+            (0..10).for_each(|i| t[i] = z[i] + h * k3[i]);
+            let k4 = rhs(&t)?;
+            (0..10).for_each(|i| z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        }
+        samples.reverse();
+        let (q, _) = (
+            <[f64; 5]>::try_from(&z[..5]).ok()?,
+            <[f64; 5]>::try_from(&z[5..]).ok()?,
+        );
+        println!(
+            "    backsim: {phase:?} {duration} s back from {dphase:?}'s start, τ = {tau:.1} N m: start (σ, φ, θ) = ({:.1}, {:.1}, {:.1})°, min clearance of the touching contact {min_clear:.3} m",
+            q[2].to_degrees(),
+            q[3].to_degrees(),
+            q[4].to_degrees()
+        );
+        let _ = mg;
+        let times: Vec<f64> = samples.iter().map(|s| s.0).collect();
+        Some(PhaseGuess {
+            initial_time: None,
+            duration: Some(duration),
+            states: Trajectory::Samples {
+                times: times.clone(),
+                values: samples.iter().map(|s| s.1.clone()).collect(),
+            },
+            controls: Trajectory::Constant(vec![tau]),
+            algebraics: Trajectory::Samples {
+                times,
+                values: samples.iter().map(|s| s.2.clone()).collect(),
+            },
+        })
+    };
+    let (t1, t3) = (env("BS_T1", 0.3), env("BS_T3", 0.3));
+    let g1 = back(Phase::StanceOnFeet, &d1, Phase::DoubleSupport1, t1)?;
+    let g3 = back(Phase::SwingOnCrutches, &d2, Phase::DoubleSupport2, t3)?;
+    let (dt2, dt4) = (d1.phases[0].duration, d2.phases[0].duration);
+    Some((
+        vec![
+            g1,
+            solved_phase_guess(&d1, 0),
+            g3,
+            solved_phase_guess(&d2, 0),
+        ],
+        vec![l1, l2, t1, dt2, t3, dt4],
+    ))
 }

@@ -116,15 +116,16 @@ impl GaitStyle for FourPhase {
         let ctx = super::parts::Ctx {
             model: model.clone(),
         };
-        let topts = |shift| TransitionOptions {
+        // lift_off: None for the strikes, Some(closes the cycle) for the lift-offs
+        let topts = |lift_off: Option<bool>| TransitionOptions {
             impulse_friction: opts.impulse_friction,
             mu: model.params.friction_coefficient,
-            shift_stride: shift,
+            shift_stride: lift_off == Some(true),
             touchdown_speed_tolerance: opts.touchdown_speed_tolerance_m_per_s,
-            continuity_tolerance: if shift {
-                opts.cycle_closure_tolerance
-            } else {
-                0.0
+            continuity_tolerance: match lift_off {
+                Some(true) => opts.cycle_closure_tolerance,
+                Some(false) => opts.feet_lift_off_tolerance,
+                None => 0.0,
             },
         };
         let strike = |new, old| match opts.touchdown {
@@ -144,7 +145,7 @@ impl GaitStyle for FourPhase {
                 1,
                 strike(Contact::Tip, Contact::Foot),
                 FloorPoint::L1,
-                false,
+                None,
             ),
             (
                 "lift-off feet",
@@ -152,7 +153,7 @@ impl GaitStyle for FourPhase {
                 2,
                 TransitionKind::LiftOff { old: Contact::Foot },
                 FloorPoint::L1,
-                false,
+                Some(false),
             ),
             (
                 e2_name,
@@ -160,7 +161,7 @@ impl GaitStyle for FourPhase {
                 3,
                 strike(Contact::Foot, Contact::Tip),
                 FloorPoint::Stride,
-                false,
+                None,
             ),
             (
                 "lift-off crutches",
@@ -168,7 +169,7 @@ impl GaitStyle for FourPhase {
                 0,
                 TransitionKind::LiftOff { old: Contact::Tip },
                 FloorPoint::Origin,
-                true,
+                Some(true),
             ),
         ];
         let mut strikes = Vec::new();

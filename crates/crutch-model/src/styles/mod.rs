@@ -102,6 +102,9 @@ pub struct StyleOptions {
     /// [rad] and rate [rad/s] continuity rows (0: a periodic gait). A
     /// continuation aid for finding a first periodic solution.
     pub cycle_closure_tolerance: f64,
+    /// Four-phase: the same allowance for the feet's lift-off at the end of
+    /// the first double support (0: exact); a continuation aid only.
+    pub feet_lift_off_tolerance: f64,
     /// Impose the impulse friction cone |Λx| ≤ μ Λy at the strikes (spec §4.3).
     pub impulse_friction: bool,
     /// Optional τ continuity across the cycle τ1(0) = τ_last(T) (spec §5.7; off).
@@ -142,6 +145,7 @@ impl Default for StyleOptions {
             touchdown_speed_tolerance_m_per_s: 0.0,
             double_support_modes: crate::config::DEFAULT_DOUBLE_SUPPORT_MODES,
             cycle_closure_tolerance: 0.0,
+            feet_lift_off_tolerance: 0.0,
             impulse_friction: true,
             tau_periodic: false,
             clearance_relaxation_m: 0.0,
