@@ -372,10 +372,7 @@ fn main() {
         if let Some(rho) = rho.filter(|&r| r > 0.0) {
             use ocp_core::Endpoint;
             let mut endpoints = vec![Endpoint::end(3), Endpoint::start(0)];
-            let mut seams = vec![(
-                gp.phases[3].layout.clone(),
-                gp.phases[0].layout.clone(),
-            )];
+            let mut seams = vec![(gp.phases[3].layout.clone(), gp.phases[0].layout.clone())];
             if two_seams {
                 endpoints.extend([Endpoint::end(1), Endpoint::start(2)]);
                 seams.push((gp.phases[1].layout.clone(), gp.phases[2].layout.clone()));
@@ -394,9 +391,7 @@ fn main() {
             );
         }
         if prev.is_none() && std::env::var("BACKSIM").is_ok() {
-            let Some((phases, p)) =
-                backsim_guess(&model, &cfg, &settings, &o, l1, l2)
-            else {
+            let Some((phases, p)) = backsim_guess(&model, &cfg, &settings, &o, l1, l2) else {
                 println!("backward-simulated guess failed");
                 return;
             };
@@ -1517,8 +1512,16 @@ fn half_cycle(
         ds.status, ds.phases[0].duration
     );
     let mut pb = Problem::new("half cycle");
-    pb.add_parameter(Variable::new("L1").bounds(b.l1_m[0], b.l1_m[1]).nominal(1.0));
-    pb.add_parameter(Variable::new("L2").bounds(b.l2_m[0], b.l2_m[1]).nominal(1.0));
+    pb.add_parameter(
+        Variable::new("L1")
+            .bounds(b.l1_m[0], b.l1_m[1])
+            .nominal(1.0),
+    );
+    pb.add_parameter(
+        Variable::new("L2")
+            .bounds(b.l2_m[0], b.l2_m[1])
+            .nominal(1.0),
+    );
     let ls = layout_of(single, Formulation::Partitioned);
     let mut ld = layout_of(double, Formulation::Partitioned);
     ld.assembly = mode_of(double);

@@ -105,6 +105,14 @@ pub struct StyleOptions {
     /// Four-phase: the same allowance for the feet's lift-off at the end of
     /// the first double support (0: exact); a continuation aid only.
     pub feet_lift_off_tolerance: f64,
+    /// Two-phase style, contact-implicit: if set, the swinging contact of
+    /// each single support (crutch tips in stance, feet in swing) may touch
+    /// down during the phase and carry a force under complementarity with
+    /// this Scholtes relaxation ε ([`parts::PotentialContact`]), so a double
+    /// support can appear inside the phase (entered at rest, left when the
+    /// old contact is released at the strike event) without fixing the
+    /// phase sequence. `None`: the spec's two-phase statement.
+    pub contact_implicit_epsilon: Option<f64>,
     /// Impose the impulse friction cone |Λx| ≤ μ Λy at the strikes (spec §4.3).
     pub impulse_friction: bool,
     /// Optional τ continuity across the cycle τ1(0) = τ_last(T) (spec §5.7; off).
@@ -146,6 +154,7 @@ impl Default for StyleOptions {
             double_support_modes: crate::config::DEFAULT_DOUBLE_SUPPORT_MODES,
             cycle_closure_tolerance: 0.0,
             feet_lift_off_tolerance: 0.0,
+            contact_implicit_epsilon: None,
             impulse_friction: true,
             tau_periodic: false,
             clearance_relaxation_m: 0.0,
@@ -181,6 +190,15 @@ impl StyleOptions {
                 "double_support_intervals",
                 self.double_support_intervals as f64,
                 "at least 1",
+            );
+        }
+        if let Some(e) = self.contact_implicit_epsilon
+            && !(e.is_finite() && e >= 0.0)
+        {
+            return bad(
+                "contact_implicit_epsilon",
+                e,
+                "a non-negative complementarity relaxation",
             );
         }
         if !(self.clearance_relaxation_m.is_finite() && self.clearance_relaxation_m >= 0.0) {
@@ -469,6 +487,28 @@ pub fn add_contact_phase(
                 .nominal(mg),
         );
     }
+    if let Some(c) = layout.potential.map(|p| p.contact) {
+        let tag = match c {
+            Contact::Tip => "T",
+            Contact::Foot => "F",
+        };
+        let [xl, xh] = bounds.lambda_x_body_weights;
+        let [_, yh] = bounds.lambda_y_body_weights;
+        // free of force at the phase start: the event that starts the phase
+        // has just released this contact
+        ph.add_algebraic(
+            Variable::new(format!("lambda_{tag}x (potential)"))
+                .bounds(xl * mg, xh * mg)
+                .fixed_initial(0.0)
+                .nominal(mg * 0.2),
+        );
+        ph.add_algebraic(
+            Variable::new(format!("lambda_{tag}y (potential)"))
+                .bounds(0.0, yh * mg)
+                .fixed_initial(0.0)
+                .nominal(mg),
+        );
+    }
     ph.set_duration(TimeSpec::free(duration[0], duration[1]).nominal(1.0));
     ph.set_dynamics(Dynamics {
         layout: layout.clone(),
@@ -503,6 +543,15 @@ pub fn add_contact_phase(
         vec![0.0; nf],
         vec![mg; nf],
     );
+    if layout.potential.is_some() {
+        let pc = parts::PotentialContact {
+            ctx: ctx.clone(),
+            layout: layout.clone(),
+            mu: model.params.friction_coefficient,
+        };
+        let (lo, hi) = pc.bounds();
+        ph.add_scaled_path_constraint("potential contact", pc, lo, hi, vec![mg, mg, 1.0, 1.0, 1.0]);
+    }
     let (h_lo, h_hi) = deg(bounds.hip_flexion_deg);
     let (sh_lo, sh_hi) = deg(bounds.shoulder_flexion_deg);
     let mut lo = vec![h_lo, sh_lo];
@@ -697,5 +746,6 @@ pub fn layout_of(phase: Phase, formulation: Formulation) -> Layout {
         contacts: phase.contacts().to_vec(),
         floor: floor_of(phase),
         assembly: crate::config::AssemblyMode::ShoulderFlexed,
+        potential: None,
     }
 }

@@ -58,6 +58,22 @@ pub struct Layout {
     /// Four-bar (double support): its assembly mode; ignored otherwise.
     #[serde(default = "default_assembly")]
     pub assembly: crate::config::AssemblyMode,
+    /// Single support, contact-implicit statement: the swinging contact may
+    /// also touch the floor and carry a force during the phase, under
+    /// complementarity ([`PotentialContact`]); its λ follows the closed
+    /// contacts' in `z`. `None`: the swinging contact carries nothing.
+    #[serde(default)]
+    pub potential: Option<Potential>,
+}
+
+/// A potential contact of a contact-implicit single support.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Potential {
+    /// The contact (the phase's swinging one).
+    pub contact: Contact,
+    /// Scholtes relaxation ε of the complementarity rows (dimensionless,
+    /// ≥ 0; see [`PotentialContact`]).
+    pub epsilon: f64,
 }
 
 fn default_assembly() -> crate::config::AssemblyMode {
@@ -104,9 +120,17 @@ impl Layout {
             self.assembly.sign(),
         )
     }
-    /// Number of algebraic variables (accelerations + 2 per contact).
+    /// Number of algebraic variables (accelerations + 2 per contact,
+    /// closed or potential).
     pub fn num_algebraics(&self) -> usize {
-        self.num_accels() + 2 * self.contacts.len()
+        self.num_accels() + 2 * self.force_contacts().len()
+    }
+    /// Contacts whose forces enter the equations of motion: the closed ones
+    /// and the potential one, in the order of λ in `z`.
+    pub fn force_contacts(&self) -> Vec<Contact> {
+        let mut c = self.contacts.clone();
+        c.extend(self.potential.map(|p| p.contact));
+        c
     }
     /// Contacts enforced at acceleration level (all but the anchor when
     /// partitioned, all when full).
@@ -285,7 +309,7 @@ impl PhaseFunction for Eom {
             &v,
             &acc,
             a.u[0],
-            &self.layout.contacts,
+            &self.layout.force_contacts(),
             self.layout.lambdas(a.z),
         );
         out[..5].copy_from_slice(&r);
@@ -406,6 +430,70 @@ impl PhaseFunction for Kinematics {
             out[9] = v[3];
             out[10] = h2;
         }
+    }
+}
+
+/// The potential contact of a contact-implicit single support
+/// ([`Layout::potential`]) under Scholtes-relaxed complementarity, 5 rows
+/// per point:
+/// 1. friction cone `λx − μ λy ≤ 0`; 2. `−λx − μ λy ≤ 0`;
+/// 3. no force at a distance: `(λy / m g)(y_P / 0.1 m) ≤ ε`;
+/// 4. no slip under load: `|(λy / m g)(ẋ_P / 1 m/s)| ≤ ε`;
+/// 5. at rest vertically under load: `|(λy / m g)(ẏ_P / 1 m/s)| ≤ ε` (the
+///    end point, on the floor by the strike event, may still be moving).
+///
+/// With `λy ≥ 0` (variable bound) and the clearance `y_P ≥ 0` these are the
+/// contact conditions of a unilateral, sticking hinge: as ε → 0 the point
+/// carries a force only while it rests on the floor. A touchdown during
+/// the phase is therefore at rest (collocation has no velocity jumps), as
+/// in the four-phase style's soft strikes.
+pub struct PotentialContact {
+    /// Context.
+    pub ctx: Ctx,
+    /// Layout of the phase (its `potential` is the contact).
+    pub layout: Layout,
+    /// μ.
+    pub mu: f64,
+}
+
+impl PotentialContact {
+    /// `(lower, upper)` of the rows.
+    pub fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        let e = self.layout.potential.map_or(0.0, |p| p.epsilon);
+        (
+            vec![
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+                -e,
+                -e,
+            ],
+            vec![0.0, 0.0, e, e, e],
+        )
+    }
+}
+
+impl PhaseFunction for PotentialContact {
+    fn num_outputs(&self) -> usize {
+        5
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
+        let m = &self.ctx.model;
+        let Some(c) = self.layout.potential.map(|p| p.contact) else {
+            out.iter_mut().for_each(|o| *o = D::zero());
+            return;
+        };
+        let (q, v) = self.layout.q_v(m, a.x, a.p);
+        let k = self.layout.num_accels() + 2 * self.layout.contacts.len();
+        let (lx, ly) = (a.z[k], a.z[k + 1]);
+        let mg = m.derived.m * m.derived.g;
+        let y = m.contact_point(c, &q)[1];
+        let vp = m.contact_velocity(c, &q, &v);
+        out[0] = lx - ly * self.mu;
+        out[1] = -lx - ly * self.mu;
+        out[2] = ly / mg * y * 10.0;
+        out[3] = ly / mg * vp[0];
+        out[4] = ly / mg * vp[1];
     }
 }
 

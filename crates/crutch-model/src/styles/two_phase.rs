@@ -118,8 +118,24 @@ impl GaitStyle for TwoPhase {
         opts.validate()?;
         let d = &model.derived;
         let mg = d.m * d.g;
-        let l_ph1 = layout_of(Phase::StanceOnFeet, opts.formulation);
-        let l_ph3 = layout_of(Phase::SwingOnCrutches, opts.formulation);
+        let mut l_ph1 = layout_of(Phase::StanceOnFeet, opts.formulation);
+        let mut l_ph3 = layout_of(Phase::SwingOnCrutches, opts.formulation);
+        if let Some(epsilon) = opts.contact_implicit_epsilon {
+            l_ph1.potential = Some(super::parts::Potential {
+                contact: Contact::Tip,
+                epsilon,
+            });
+            l_ph3.potential = Some(super::parts::Potential {
+                contact: Contact::Foot,
+                epsilon,
+            });
+        }
+        // λ guesses: the anchor carries the weight, a potential contact nothing
+        let lam: &[f64] = if opts.contact_implicit_epsilon.is_some() {
+            &[0.0, mg, 0.0, 0.0]
+        } else {
+            &[0.0, mg]
+        };
         let mut pb = Problem::new("crutch swing-through, two-phase");
         add_step_lengths(&mut pb, opts);
         let ss = opts.bounds.single_support_s;
@@ -209,10 +225,10 @@ impl GaitStyle for TwoPhase {
         let (l1, l2, t1, t3) = guess_steps(opts);
         let poses = KeyPoses::new(&model, l1, l2)?;
         let p = [l1, l2];
-        let g1 = phase_guess_from_angles(&model, &l_ph1, &p, t1, &[0.0, mg], |t| {
+        let g1 = phase_guess_from_angles(&model, &l_ph1, &p, t1, lam, |t| {
             piecewise_angles(&[poses.a, poses.m1, poses.b], t1, t)
         });
-        let g3 = phase_guess_from_angles(&model, &l_ph3, &p, t3, &[0.0, mg], |t| {
+        let g3 = phase_guess_from_angles(&model, &l_ph3, &p, t3, lam, |t| {
             piecewise_angles(&[poses.b, poses.m3, poses.a], t3, t)
         });
         let lt =

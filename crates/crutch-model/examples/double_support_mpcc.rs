@@ -1,0 +1,268 @@
+//! Does double support survive when the phase sequence is not imposed?
+//! The contact-implicit two-phase statement (not a test):
+//!
+//! ```sh
+//! cargo run --release -p crutch-model --example double_support_mpcc -- [N] [EPS_LIST] [SEED]
+//! ```
+//!
+//! The stance may load the crutch tips and the swing the feet, under
+//! Scholtes-relaxed complementarity (`StyleOptions::contact_implicit_epsilon`,
+//! `parts::PotentialContact`): a double support is then a stretch of a single
+//! support in which the swinging contact rests on the floor and carries a
+//! force, entered at rest and left at the strike event. The example solves
+//! the spec's two-phase problem, then the contact-implicit one for each ε
+//! of `EPS_LIST` (comma-separated, default `1e-1,1e-2,1e-3,1e-4,1e-6`),
+//! each warm-started from the previous one, and prints J, the phase
+//! durations and the double-support time (where the potential contact's
+//! λy exceeds 1 % of the body weight).
+//!
+//! `SEED_FOUR=1` seeds the first solve with real double supports instead:
+//! a four-phase solution (soft touchdowns, DS1 shoulder-flexed, DS2
+//! extended) with the cycle closure relaxed (`cycle_closure_tolerance` 10,
+//! so not periodic), reached by a touchdown-tolerance continuation from the
+//! two-phase optimum; its ph1+ph2 become the stance and ph3+ph4 the swing.
+//!
+//! `SEED` (a fraction, e.g. 0.2) seeds the first solve with a double
+//! support: the potential contact's λy guess is 0.3 m g over that final
+//! fraction of each single support (the trajectories stay the two-phase
+//! optimum's), to see whether the optimiser keeps a double support when
+//! it starts with one.
+use std::sync::Arc;
+
+use crutch_model::config::RunConfig;
+use crutch_model::gait::{
+    GaitResult, SolveSettings, solve_gait, solve_gait_from, style_options_from,
+};
+use crutch_model::model::CrutchModel;
+use crutch_model::styles::four_phase::solved_phase_guess;
+use crutch_model::styles::{GaitStyle, TwoPhase};
+use ocp_core::Trajectory;
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let n: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(20);
+    let eps: Vec<f64> = args
+        .next()
+        .unwrap_or_else(|| "1e-1,1e-2,1e-3,1e-4,1e-6".into())
+        .split(',')
+        .map(|v| v.parse().expect("EPS_LIST: comma-separated numbers"))
+        .collect();
+    let seed: f64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(0.0);
+    let cfg = RunConfig::default();
+    let model = Arc::new(CrutchModel::new(&cfg.model).expect("default parameters"));
+    let mut opts = style_options_from(&cfg);
+    opts.intervals = n;
+    let mut settings = SolveSettings {
+        schedule: vec![n],
+        ..SolveSettings::from_config(&cfg)
+    };
+    settings.nlp.print_level = 0;
+    let two = solve_gait(
+        TwoPhase.build(model.clone(), &opts).expect("problem"),
+        &settings,
+    )
+    .expect("two-phase solve");
+    println!(
+        "| statement | ε | status | J | T1 | T3 [s] | L1 | L2 [m] | double support in stance, swing [s] | peak λy of the potential contact [N] | W–E residual | iterations |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    row("two-phase (spec)", None, &two, &model);
+    let mg = model.derived.m * model.derived.g;
+    let mut prev: Option<ocp_core::Solution> = None;
+    for &e in &eps {
+        let mut o = opts.clone();
+        o.contact_implicit_epsilon = Some(e);
+        let mut gp = TwoPhase.build(model.clone(), &o).expect("problem");
+        if prev.is_none() && std::env::var("SEED_FOUR").is_ok() {
+            let Some(four) = relaxed_four_phase(&model, &opts, &settings, &two) else {
+                println!("no relaxed four-phase solution to seed from");
+                return;
+            };
+            seed_from_four_phase(&mut gp, &four, &model);
+        } else if prev.is_none() {
+            // the two-phase optimum, with the potential contact's λ appended
+            let mut phases = Vec::new();
+            for k in 0..2 {
+                let mut g = solved_phase_guess(&two.solution, k);
+                let d = two.solution.phases[k].duration;
+                if let Trajectory::Samples { times, values } = &mut g.algebraics {
+                    for (t, z) in times.iter().zip(values.iter_mut()) {
+                        let ly = if seed > 0.0 && *t > (1.0 - seed) * d {
+                            0.3 * mg
+                        } else {
+                            0.0
+                        };
+                        z.extend([0.0, ly]);
+                    }
+                }
+                phases.push(g);
+            }
+            gp.guess.phases = phases;
+            gp.guess.parameters = Some(two.solution.parameters.clone());
+            gp.guess.event_variables = two
+                .solution
+                .event_variables
+                .clone()
+                .into_iter()
+                .map(Some)
+                .collect();
+        }
+        let r = solve_gait_from(gp, &settings, prev.as_ref()).expect("solve");
+        row("contact-implicit", Some(e), &r, &model);
+        prev = Some(r.solution);
+    }
+}
+
+fn row(name: &str, eps: Option<f64>, r: &GaitResult, model: &CrutchModel) {
+    let mg = model.derived.m * model.derived.g;
+    let mut ds = [0.0; 2];
+    let mut peak = [0.0f64; 2];
+    for (k, ph) in r.solution.phases.iter().enumerate() {
+        let layout = &r.gait.phases[k].layout;
+        if layout.potential.is_none() {
+            continue;
+        }
+        let off = layout.num_accels() + 2 * layout.contacts.len();
+        for i in 0..ph.tau.len() {
+            let ly = ph.algebraics[i][off + 1];
+            peak[k] = peak[k].max(ly);
+            if i + 1 < ph.tau.len() && ly > 0.01 * mg && ph.algebraics[i + 1][off + 1] > 0.01 * mg {
+                ds[k] += (ph.tau[i + 1] - ph.tau[i]) * ph.duration;
+            }
+        }
+    }
+    let d = &r.metrics.phase_durations_s;
+    let l = &r.metrics.step_lengths_m;
+    println!(
+        "| {name} | {} | {:?} | {:.2} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3}, {:.3} | {:.0}, {:.0} | {:.1e} | {} |",
+        eps.map_or("-".into(), |e| format!("{e:.0e}")),
+        r.status,
+        r.metrics.objective,
+        d[0],
+        d[1],
+        l[0],
+        l[1],
+        ds[0],
+        ds[1],
+        peak[0],
+        peak[1],
+        r.checks.work_energy_residual,
+        r.iterations
+    );
+}
+
+/// The four-phase style with soft touchdowns and the cycle closure relaxed
+/// (not a gait: a seed with double supports), by a touchdown-tolerance
+/// continuation 5 → 0 m/s from the two-phase optimum.
+fn relaxed_four_phase(
+    model: &Arc<CrutchModel>,
+    opts: &crutch_model::styles::StyleOptions,
+    settings: &SolveSettings,
+    two: &GaitResult,
+) -> Option<GaitResult> {
+    use crutch_model::config::AssemblyMode;
+    use crutch_model::styles::FourPhase;
+    let mut prev: Option<ocp_core::Solution> = None;
+    let mut last = None;
+    for tol in [5.0, 3.0, 2.0, 1.0, 0.5, 0.2, 0.0] {
+        let mut o = opts.clone();
+        o.intervals = 10;
+        o.double_support_intervals = 5;
+        o.double_support_modes = [AssemblyMode::ShoulderFlexed, AssemblyMode::ShoulderExtended];
+        o.cycle_closure_tolerance = 10.0;
+        o.touchdown_speed_tolerance_m_per_s = tol;
+        let mut gp = FourPhase.build(model.clone(), &o).ok()?;
+        if prev.is_none() {
+            let mut o2 = opts.clone();
+            o2.intervals = 10;
+            let mut s2 = settings.clone();
+            s2.schedule = vec![10];
+            let two10 = solve_gait(TwoPhase.build(model.clone(), &o2).ok()?, &s2).ok()?;
+            FourPhase::guess_from_two_phase(&mut gp, &two10.gait, &two10.solution, 0.05);
+        }
+        let mut s4 = settings.clone();
+        s4.schedule = vec![10];
+        let r = solve_gait_from(gp, &s4, prev.as_ref()).ok()?;
+        println!(
+            "    seed: four-phase, touchdown tolerance {tol} m/s, closure relaxed: {:?}, J = {:.1}, T = {:.3?} s",
+            r.status, r.metrics.objective, r.metrics.phase_durations_s
+        );
+        if !r.success() {
+            return None;
+        }
+        prev = Some(r.solution.clone());
+        last = Some(r);
+    }
+    let _ = two;
+    last
+}
+
+/// Replace the guess of the contact-implicit two-phase problem `gp` by the
+/// four-phase result `four`: stance = ph1 then ph2, swing = ph3 then ph4
+/// (angles, rates, accelerations and both contact forces), zero impulses.
+fn seed_from_four_phase(
+    gp: &mut crutch_model::styles::GaitProblem,
+    four: &GaitResult,
+    model: &CrutchModel,
+) {
+    let s = &four.solution;
+    let p = &s.parameters;
+    let mut phases = Vec::new();
+    for (a, b) in [(0usize, 1usize), (2, 3)] {
+        let (mut times, mut xs, mut zs) = (Vec::new(), Vec::new(), Vec::new());
+        let mut t0 = 0.0;
+        for k in [a, b] {
+            let ph = &s.phases[k];
+            let layout = &four.gait.phases[k].layout;
+            let nf = layout.contacts.len();
+            for i in 0..ph.tau.len() {
+                if k == b && i == 0 {
+                    continue;
+                }
+                let (q, v) = layout.q_v(model, &ph.states[i], p);
+                let acc = layout.accel(model, &q, &v, &ph.algebraics[i]);
+                let lam = layout.lambdas(&ph.algebraics[i]);
+                let mut z = vec![acc[2], acc[3], acc[4]];
+                z.extend_from_slice(&lam[..2]);
+                if nf == 2 {
+                    z.extend_from_slice(&lam[2..4]);
+                } else {
+                    z.extend([0.0, 0.0]);
+                }
+                times.push(t0 + ph.tau[i] * ph.duration);
+                xs.push(vec![q[2], q[3], q[4], v[2], v[3], v[4]]);
+                zs.push(z);
+            }
+            t0 += ph.duration;
+        }
+        phases.push(ocp_core::PhaseGuess {
+            initial_time: None,
+            duration: Some(t0),
+            states: Trajectory::Samples {
+                times: times.clone(),
+                values: xs,
+            },
+            controls: Trajectory::Samples {
+                times: times.clone(),
+                values: {
+                    let mut u = Vec::new();
+                    for k in [a, b] {
+                        let ph = &s.phases[k];
+                        for i in 0..ph.tau.len() {
+                            if k == b && i == 0 {
+                                continue;
+                            }
+                            u.push(ph.controls[i].clone());
+                        }
+                    }
+                    u
+                },
+            },
+            algebraics: Trajectory::Samples { times, values: zs },
+        });
+    }
+    let d = &four.metrics.phase_durations_s;
+    gp.guess.phases = phases;
+    gp.guess.parameters = Some(vec![p[0], p[1], d[0] + d[1], d[2] + d[3]]);
+    gp.guess.event_variables = vec![None; gp.problem.events().len()];
+}
