@@ -34,7 +34,6 @@ use crutch_model::gait::{
     GaitResult, SolveSettings, solve_gait, solve_gait_from, style_options_from,
 };
 use crutch_model::model::CrutchModel;
-use crutch_model::styles::four_phase::solved_phase_guess;
 use crutch_model::styles::{GaitStyle, TwoPhase};
 use ocp_core::Trajectory;
 
@@ -81,35 +80,28 @@ fn main() {
             seed_from_four_phase(&mut gp, &four, &model);
         } else if prev.is_none() {
             // the two-phase optimum, with the potential contact's λ appended
-            let mut phases = Vec::new();
-            for k in 0..2 {
-                let mut g = solved_phase_guess(&two.solution, k);
-                let d = two.solution.phases[k].duration;
-                if let Trajectory::Samples { times, values } = &mut g.algebraics {
-                    for (t, z) in times.iter().zip(values.iter_mut()) {
-                        let ly = if seed > 0.0 && *t > (1.0 - seed) * d {
-                            0.3 * mg
-                        } else {
-                            0.0
-                        };
-                        z.extend([0.0, ly]);
-                    }
-                }
-                phases.push(g);
-            }
-            gp.guess.phases = phases;
-            gp.guess.parameters = Some(two.solution.parameters.clone());
-            gp.guess.event_variables = two
-                .solution
-                .event_variables
-                .clone()
-                .into_iter()
-                .map(Some)
-                .collect();
+            TwoPhase::contact_implicit_guess(&mut gp, &two.solution, seed, 0.3 * mg);
         }
         let r = solve_gait_from(gp, &settings, prev.as_ref()).expect("solve");
         row("contact-implicit", Some(e), &r, &model);
         prev = Some(r.solution);
+    }
+    // REFINE="40,80": the last ε on finer meshes, each from the previous
+    if let (Ok(list), Some(&e)) = (std::env::var("REFINE"), eps.last()) {
+        for m in list
+            .split(',')
+            .map(|v| v.parse::<usize>().expect("REFINE: mesh sizes"))
+        {
+            let mut o = opts.clone();
+            o.intervals = m;
+            o.contact_implicit_epsilon = Some(e);
+            let gp = TwoPhase.build(model.clone(), &o).expect("problem");
+            let mut s = settings.clone();
+            s.schedule = vec![m];
+            let r = solve_gait_from(gp, &s, prev.as_ref()).expect("solve");
+            row(&format!("contact-implicit, N = {m}"), Some(e), &r, &model);
+            prev = Some(r.solution);
+        }
     }
 }
 
@@ -123,6 +115,30 @@ fn row(name: &str, eps: Option<f64>, r: &GaitResult, model: &CrutchModel) {
             continue;
         }
         let off = layout.num_accels() + 2 * layout.contacts.len();
+        let c = layout
+            .potential
+            .map(|p| p.contact)
+            .unwrap_or(crutch_model::Contact::Tip);
+        let (mut work, mut vmax, mut ymax) = (0.0, 0.0f64, 0.0f64);
+        let mut prev_power = None;
+        for i in 0..ph.tau.len() {
+            let (q, v) = layout.q_v(model, &ph.states[i], &r.solution.parameters);
+            let vp = model.contact_velocity(c, &q, &v);
+            let (lx, ly0) = (ph.algebraics[i][off], ph.algebraics[i][off + 1]);
+            let power = lx * vp[0] + ly0 * vp[1];
+            if let Some((t0, p0)) = prev_power {
+                work += 0.5 * (power + p0) * (ph.tau[i] - t0) * ph.duration;
+            }
+            prev_power = Some((ph.tau[i], power));
+            if ly0 > 0.01 * mg {
+                vmax = vmax.max(vp[0].hypot(vp[1]));
+                ymax = ymax.max(model.contact_point(c, &q)[1].abs());
+            }
+        }
+        println!(
+            "    {}: work of the potential contact {work:.3} J; under load max speed {vmax:.2e} m/s, max height {ymax:.2e} m; ∫τ² = {:.1}",
+            r.gait.phases[k].name, ph.integrals[0]
+        );
         for i in 0..ph.tau.len() {
             let ly = ph.algebraics[i][off + 1];
             peak[k] = peak[k].max(ly);

@@ -584,3 +584,133 @@ fn singular_first_trial_prediction_saves_factorizations_only() {
     );
     assert!(fw < fo, "{fw} vs {fo}");
 }
+
+/// The contact-implicit two-phase statement (the tips may carry load in
+/// stance and the feet in swing, under complementarity ε = 1e-6), started
+/// from the two-phase optimum with a double support seeded into its guess
+/// (the potential contact's λy = 0.3 m g over the last 30 % of each phase),
+/// returns to the two-phase optimum: the seeded loads vanish and J agrees
+/// to 1e-3. The same problem contains gaits with double supports of any
+/// length, so this tests the "double support vanishes" claim without
+/// imposing the phase sequence (locally, around this optimum).
+#[test]
+fn contact_implicit_statement_drops_a_seeded_double_support() {
+    let _serial = serial();
+    let md = model();
+    let mg = md.derived.m * md.derived.g;
+    let mut s = settings(TranscriptionKind::HermiteSimpson, vec![10]);
+    let opts = StyleOptions {
+        intervals: 10,
+        ..Default::default()
+    };
+    let two = solve(&opts, &TwoPhase, &s);
+    assert!(two.success());
+    let o = StyleOptions {
+        contact_implicit_epsilon: Some(1e-6),
+        ..opts.clone()
+    };
+    let mut gp = TwoPhase.build(md.clone(), &o).unwrap();
+    TwoPhase::contact_implicit_guess(&mut gp, &two.solution, 0.3, 0.3 * mg);
+    // the guess carries the seeded loads
+    let seeded = match &gp.guess.phases[0].algebraics {
+        Trajectory::Samples { values, .. } => values.iter().filter(|z| z[6] > 0.2 * mg).count(),
+        _ => 0,
+    };
+    assert!(seeded > 0);
+    s.nlp.max_iter = 1500;
+    let r = solve_gait(gp, &s).unwrap();
+    report("contact-implicit", &r);
+    assert!(r.success(), "{:?}", r.status);
+    let rel = (r.metrics.objective - two.metrics.objective).abs() / two.metrics.objective;
+    assert!(
+        rel < 1e-3,
+        "J {} vs {}",
+        r.metrics.objective,
+        two.metrics.objective
+    );
+    for (k, ph) in r.solution.phases.iter().enumerate() {
+        let layout = &r.gait.phases[k].layout;
+        assert!(layout.potential.is_some());
+        let off = layout.num_accels() + 2 * layout.contacts.len();
+        let peak = ph
+            .algebraics
+            .iter()
+            .map(|z| z[off + 1])
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(peak < 0.01 * mg, "phase {k}: potential λy up to {peak} N");
+    }
+}
+
+/// The rows of `parts::PotentialContact` at a loaded and an unloaded point:
+/// friction cone, force-times-height, force-times-velocity, with the
+/// bounds ±ε.
+#[test]
+fn potential_contact_rows() {
+    use crutch_model::Contact;
+    use crutch_model::model::Phase;
+    use crutch_model::styles::layout_of;
+    use crutch_model::styles::parts::{Ctx, Potential, PotentialContact};
+    use ocp_core::{PhaseFunction, PointArgs};
+    let md = model();
+    let mg = md.derived.m * md.derived.g;
+    let mut layout = layout_of(Phase::StanceOnFeet, Formulation::Partitioned);
+    layout.potential = Some(Potential {
+        contact: Contact::Tip,
+        epsilon: 1e-4,
+    });
+    assert_eq!(layout.num_algebraics(), 3 + 2 + 2);
+    assert_eq!(layout.force_contacts(), vec![Contact::Foot, Contact::Tip]);
+    let pc = PotentialContact {
+        ctx: Ctx { model: md.clone() },
+        layout: layout.clone(),
+        mu: 0.8,
+    };
+    let (lo, hi) = pc.bounds();
+    assert_eq!(
+        lo,
+        vec![
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+            -1e-4,
+            -1e-4
+        ]
+    );
+    assert_eq!(hi, vec![0.0, 0.0, 1e-4, 1e-4, 1e-4]);
+    let x = [0.3, -0.1, -0.2, 0.5, 0.2, -1.0];
+    let p = [0.5, 0.3];
+    let (q, v) = layout.q_v(&md, &x, &p);
+    let tip_y = md.contact_point(Contact::Tip, &q)[1];
+    let tip_v = md.contact_velocity(Contact::Tip, &q, &v);
+    let z = [0.0, 0.0, 0.0, 10.0, mg, 50.0, 0.5 * mg];
+    let mut out = [0.0; 5];
+    pc.eval(
+        &PointArgs {
+            t: 0.1,
+            x: &x,
+            xdot: &[],
+            u: &[0.0],
+            z: &z,
+            p: &p,
+        },
+        &mut out,
+    );
+    let ly = 0.5 * mg;
+    let want = [
+        50.0 - 0.8 * ly,
+        -50.0 - 0.8 * ly,
+        0.5 * tip_y * 10.0,
+        0.5 * tip_v[0],
+        0.5 * tip_v[1],
+    ];
+    for i in 0..5 {
+        assert!(
+            (out[i] - want[i]).abs() < 1e-12,
+            "row {i}: {} vs {}",
+            out[i],
+            want[i]
+        );
+    }
+    // the pose is off the floor and moving, so this load violates rows 3–5
+    assert!(tip_y > 0.0 && out[2] > hi[2]);
+}

@@ -8,6 +8,19 @@
 //! Static parameters `p = [L1, L2]`; event variables: the impulses Λ_T (E1)
 //! and Λ_F (E2). Cost `J = ∫τ² dt / (L1 + L2)` (scaled by `cost_scale` in the
 //! NLP). Each phase's time runs from 0 to its duration.
+//!
+//! # Contact-implicit statement
+//!
+//! With [`StyleOptions::contact_implicit_epsilon`] set, the swinging
+//! contact of each phase (the tips in stance, the feet in swing) may rest on
+//! the floor and carry a force during the phase, under Scholtes-relaxed
+//! complementarity ([`super::parts::PotentialContact`]). A double support
+//! is then a final stretch of a phase in which both contacts carry load,
+//! entered at rest and ended by the strike event (with zero impulse when
+//! the contact is already at rest), so the same problem contains the
+//! two-phase gait and gaits with double supports of any length, zero
+//! included, without imposing the sequence. [`TwoPhase::contact_implicit_guess`]
+//! starts it from a solved two-phase gait.
 
 use std::sync::Arc;
 
@@ -26,6 +39,40 @@ use crate::model::{Contact, CrutchModel, Phase};
 /// Two-phase swing-through gait with release impacts (the paper's result).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct TwoPhase;
+
+impl TwoPhase {
+    /// Guess of a contact-implicit two-phase problem `gp` (built with
+    /// [`StyleOptions::contact_implicit_epsilon`]) from a solution `sol` of
+    /// the plain two-phase problem: its trajectories, parameters and
+    /// impulses, with the potential contact's force appended to the
+    /// algebraics: `[0, seed_force_n]` over the final `seed_fraction` of
+    /// each phase and zero before (`seed_fraction = 0`: no force; a
+    /// positive value seeds a double support, to test whether the optimiser
+    /// keeps it).
+    pub fn contact_implicit_guess(
+        gp: &mut GaitProblem,
+        sol: &ocp_core::Solution,
+        seed_fraction: f64,
+        seed_force_n: f64,
+    ) {
+        use ocp_core::Trajectory;
+        let mut phases = Vec::new();
+        for k in 0..sol.phases.len() {
+            let mut g = super::four_phase::solved_phase_guess(sol, k);
+            let d = sol.phases[k].duration;
+            if let Trajectory::Samples { times, values } = &mut g.algebraics {
+                for (t, z) in times.iter().zip(values.iter_mut()) {
+                    let seeded = seed_fraction > 0.0 && *t > (1.0 - seed_fraction) * d;
+                    z.extend([0.0, if seeded { seed_force_n } else { 0.0 }]);
+                }
+            }
+            phases.push(g);
+        }
+        gp.guess.phases = phases;
+        gp.guess.parameters = Some(sol.parameters.clone());
+        gp.guess.event_variables = sol.event_variables.iter().cloned().map(Some).collect();
+    }
+}
 
 /// Add the impulse event variables `[Λx, Λy]` of one contact (Λy ≥ 0: validity).
 pub(crate) fn impulse_vars(tag: &str, mg: f64) -> Vec<Variable> {
