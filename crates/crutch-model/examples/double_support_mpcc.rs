@@ -5,6 +5,9 @@
 //! cargo run --release -p crutch-model --example double_support_mpcc -- [N] [EPS_LIST] [SEED]
 //! ```
 //!
+//! `N` intervals per phase (20; 0: the default run's mesh continuation
+//! first, then all solves on its final mesh).
+//!
 //! The stance may load the crutch tips and the swing the feet, under
 //! Scholtes-relaxed complementarity (`StyleOptions::contact_implicit_epsilon`,
 //! `parts::PotentialContact`): a double support is then a stretch of a single
@@ -56,11 +59,25 @@ fn main() {
         ..SolveSettings::from_config(&cfg)
     };
     settings.nlp.print_level = 0;
-    let two = solve_gait(
-        TwoPhase.build(model.clone(), &opts).expect("problem"),
-        &settings,
-    )
-    .expect("two-phase solve");
+    // N = 0: the default run's mesh continuation, then everything on its final mesh
+    let two = if n == 0 {
+        let s = SolveSettings {
+            nlp: settings.nlp.clone(),
+            ..SolveSettings::from_config(&cfg)
+        };
+        let o = style_options_from(&cfg);
+        let r = solve_gait(TwoPhase.build(model.clone(), &o).expect("problem"), &s)
+            .expect("two-phase solve");
+        opts.intervals = r.intervals;
+        settings.schedule = vec![r.intervals];
+        r
+    } else {
+        solve_gait(
+            TwoPhase.build(model.clone(), &opts).expect("problem"),
+            &settings,
+        )
+        .expect("two-phase solve")
+    };
     println!(
         "| statement | ε | status | J | T1 | T3 [s] | L1 | L2 [m] | double support in stance, swing [s] | peak λy of the potential contact [N] | W–E residual | iterations |"
     );

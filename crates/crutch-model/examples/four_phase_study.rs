@@ -37,7 +37,23 @@
 //!   between them with both ends fixed; `DS1_START_MAX` [deg] bounds the
 //!   first double support's initial θ); `FORWARD=1` chains from a free
 //!   stance instead (`FWD_THMIN`: lower bound of its final θ [deg], −3);
-//! - output: `DIAG=1` lists the largest violations after a failure;
+//! - `MODES` = two letters `f`|`e`: the assembly modes (shoulder flexed or
+//!   extended) of DS1 and DS2 (default `ff`);
+//! - `PENALTY` = comma-separated ρ per step: the cycle closure rows are
+//!   freed (tolerance 10) and ρ‖r‖² of the closure residual r (angles,
+//!   rates) is added to the cost; `SEAMS=2` treats the feet's lift-off the
+//!   same way;
+//! - `BACKSIM=1`: the guess is the two double supports alone plus the
+//!   single supports simulated backward in time from their starts (`BS_ACC`
+//!   upward acceleration of the touching contact [m/s²], `BS_T1`, `BS_T3`
+//!   durations [s]);
+//! - `HALF=1` (stance → DS1) or `HALF=2` (swing → DS2): one single support
+//!   with a free start, its soft touchdown and the double support to its
+//!   lift-off, as one problem (`HALF_TH`, `HALF_THD`: guess of the double
+//!   support's end angle [deg] and rate);
+//! - `STANCE_FREE_START=1`: the chain's stance has only its end fixed;
+//! - output: `PRINT_ENDS=1` prints the angles and rates at every phase's
+//!   ends; `DIAG=1` lists the event names and the largest violations after a failure;
 //!   `SCAN_STEPS=1` scans the zero-force states over (L1, L2); `SUB=1`
 //!   solves the first double support alone instead (`SUB2=1`: the second;
 //!   `SUB_TH`, `SUB_THD`, `SUB_T0`, `SUB_T`: guess and duration bound).

@@ -39,13 +39,22 @@
 //! windowed off the end point ([`super::parts::ReleaseWindow`]).
 //! [`double_support_alone`] solves a double support on its own.
 //!
+//! A closed four-bar has two poses per θ, one per assembly mode (the sign
+//! of the shoulder flexion σ − φ, [`crate::config::AssemblyMode`]); each
+//! double support has its mode ([`StyleOptions::double_support_modes`],
+//! default shoulder-flexed in both), and the strike into it requires the
+//! pre-strike pose to be in that mode, so σ and φ cannot jump to the mirror
+//! pose at the event.
+//!
 //! # Status
 //!
 //! Each double support alone can end in a lift-off, but the whole periodic
-//! cycle has not been solved yet. It ends `RestorationFailed` from every
-//! guess tried; the crate README has the measurements. The touchdown-speed
-//! and cycle-closure tolerances of [`StyleOptions`] are continuation aids
-//! for that search.
+//! cycle has not been solved. It ends `RestorationFailed` from every guess
+//! tried; the crate README has the measurements. The touchdown-speed,
+//! cycle-closure and feet-lift-off tolerances of [`StyleOptions`] are
+//! continuation aids for that search. The contact-implicit two-phase
+//! statement ([`StyleOptions::contact_implicit_epsilon`]) asks the same
+//! question without imposing the phase sequence.
 
 use std::sync::Arc;
 
