@@ -25,6 +25,10 @@
 //! so not periodic), reached by a touchdown-tolerance continuation from the
 //! two-phase optimum; its ph1+ph2 become the stance and ph3+ph4 the swing.
 //!
+//! `TO_FOUR=1` splits the last solution at the start of each double support
+//! into the four-phase style's phases and solves that problem from it.
+//! `REFINE=40,80` re-solves the last ε on finer meshes.
+//!
 //! `SEED` (a fraction, e.g. 0.2) seeds the first solve with a double
 //! support: the potential contact's λy guess is 0.3 m g over that final
 //! fraction of each single support (the trajectories stay the two-phase
@@ -102,6 +106,13 @@ fn main() {
         let r = solve_gait_from(gp, &settings, prev.as_ref()).expect("solve");
         row("contact-implicit", Some(e), &r, &model);
         prev = Some(r.solution);
+    }
+    // TO_FOUR=1: the last solution, if it has double supports, split into
+    // the four-phase style's phases and solved as a four-phase problem
+    if std::env::var("TO_FOUR").is_ok()
+        && let Some(sol) = &prev
+    {
+        to_four_phase(&model, &opts, &settings, sol);
     }
     // REFINE="40,80": the last ε on finer meshes, each from the previous
     if let (Ok(list), Some(&e)) = (std::env::var("REFINE"), eps.last()) {
@@ -298,4 +309,139 @@ fn seed_from_four_phase(
     gp.guess.phases = phases;
     gp.guess.parameters = Some(vec![p[0], p[1], d[0] + d[1], d[2] + d[3]]);
     gp.guess.event_variables = vec![None; gp.problem.events().len()];
+}
+
+/// Split a contact-implicit two-phase solution with double supports at the
+/// start of each double support (the first point from which the potential
+/// contact carries more than 1 % of the body weight to the phase end) into
+/// a four-phase guess, in the assembly modes of the double-support poses,
+/// and solve the four-phase style from it.
+fn to_four_phase(
+    model: &Arc<CrutchModel>,
+    opts: &crutch_model::styles::StyleOptions,
+    settings: &SolveSettings,
+    sol: &ocp_core::Solution,
+) {
+    use crutch_model::config::AssemblyMode;
+    use crutch_model::model::Phase;
+    use crutch_model::styles::parts::Formulation;
+    use crutch_model::styles::{FourPhase, layout_of};
+    let mg = model.derived.m * model.derived.g;
+    let p = &sol.parameters;
+    let mut guesses = Vec::new();
+    let mut durations = Vec::new();
+    let mut modes = [AssemblyMode::ShoulderFlexed; 2];
+    for (k, (single, double)) in [
+        (Phase::StanceOnFeet, Phase::DoubleSupport1),
+        (Phase::SwingOnCrutches, Phase::DoubleSupport2),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let ph = &sol.phases[k];
+        let mut ls = layout_of(single, Formulation::Partitioned);
+        ls.potential = Some(crutch_model::styles::parts::Potential {
+            contact: if k == 0 {
+                crutch_model::Contact::Tip
+            } else {
+                crutch_model::Contact::Foot
+            },
+            epsilon: 0.0,
+        });
+        let off = ls.num_accels() + 2 * ls.contacts.len();
+        let n = ph.tau.len();
+        let mut start = n - 1;
+        while start > 0 && ph.algebraics[start - 1][off + 1] > 0.01 * mg {
+            start -= 1;
+        }
+        if start + 2 >= n {
+            let profile: Vec<String> = ph
+                .algebraics
+                .iter()
+                .map(|z| format!("{:.0}", z[off + 1]))
+                .collect();
+            println!(
+                "    to four-phase: no double support up to the end of phase {k}; potential λy [N]: {}",
+                profile.join(" ")
+            );
+            return;
+        }
+        let (q, _) = ls.q_v(model, &ph.states[start], p);
+        modes[k] = if (q[2] - q[3]).sin() > 0.0 {
+            AssemblyMode::ShoulderFlexed
+        } else {
+            AssemblyMode::ShoulderExtended
+        };
+        let mut ld = layout_of(double, Formulation::Partitioned);
+        ld.assembly = modes[k];
+        let t_split = ph.tau[start] * ph.duration;
+        let (mut t_a, mut x_a, mut u_a, mut z_a) = (vec![], vec![], vec![], vec![]);
+        let (mut t_b, mut x_b, mut u_b, mut z_b) = (vec![], vec![], vec![], vec![]);
+        for i in 0..n {
+            let t = ph.tau[i] * ph.duration;
+            let z = &ph.algebraics[i];
+            if i <= start {
+                t_a.push(t);
+                x_a.push(ph.states[i].clone());
+                u_a.push(ph.controls[i].clone());
+                // drop the potential contact's force in the single support
+                z_a.push(z[..off].to_vec());
+            }
+            if i >= start {
+                let (q, v) = ls.q_v(model, &ph.states[i], p);
+                let a = ls.accel(model, &q, &v, z);
+                t_b.push(t - t_split);
+                x_b.push(ld.states_from(&q, &v));
+                u_b.push(ph.controls[i].clone());
+                z_b.push(ld.algebraics_from(&a, &z[off - 2..off + 2]));
+            }
+        }
+        let g = |times: Vec<f64>, xs, us, zs| ocp_core::PhaseGuess {
+            initial_time: None,
+            duration: times.last().copied(),
+            states: Trajectory::Samples {
+                times: times.clone(),
+                values: xs,
+            },
+            controls: Trajectory::Samples {
+                times: times.clone(),
+                values: us,
+            },
+            algebraics: Trajectory::Samples { times, values: zs },
+        };
+        durations.extend([t_split, ph.duration - t_split]);
+        guesses.push(g(t_a, x_a, u_a, z_a));
+        guesses.push(g(t_b, x_b, u_b, z_b));
+    }
+    let mut o = opts.clone();
+    o.contact_implicit_epsilon = None;
+    o.double_support_modes = modes;
+    o.double_support_intervals = (opts.intervals / 2).max(5);
+    let mut gp = FourPhase
+        .build(model.clone(), &o)
+        .expect("four-phase problem");
+    gp.guess.phases = guesses;
+    gp.guess.parameters = Some(vec![
+        p[0],
+        p[1],
+        durations[0],
+        durations[1],
+        durations[2],
+        durations[3],
+    ]);
+    let r = solve_gait(gp, settings).expect("four-phase solve");
+    let d = &r.metrics.phase_durations_s;
+    println!(
+        "    four-phase from it ({modes:?}): {:?}, J = {:.2}, T = ({:.3}, {:.3}, {:.3}, {:.3}) s, L = {:.3?} m, W–E residual {:.1e}, checks {}, iterations {}",
+        r.status,
+        r.metrics.objective,
+        d[0],
+        d[1],
+        d[2],
+        d[3],
+        r.metrics.step_lengths_m,
+        r.checks.work_energy_residual,
+        r.checks.all_passed,
+        r.iterations
+    );
 }
