@@ -162,6 +162,7 @@ pub fn summary_from(res: &GaitResult, cfg: &RunConfig) -> Summary {
         prescribed_speed_m_per_s: cfg.gait.prescribed_speed_m_per_s,
         prescribed_stride_m: cfg.gait.prescribed_stride_m,
         active_bounds: m.active_bounds.clone(),
+        double_support_s: m.double_support_s.clone(),
         mesh_history: res.mesh_history.clone(),
         checks: serde_json::to_value(&res.checks).unwrap_or(serde_json::Value::Null),
     }
@@ -194,6 +195,7 @@ pub fn failed_summary(status: &str, message: &str, cfg: &RunConfig) -> Summary {
         prescribed_speed_m_per_s: cfg.gait.prescribed_speed_m_per_s,
         prescribed_stride_m: cfg.gait.prescribed_stride_m,
         active_bounds: vec![],
+        double_support_s: vec![],
         mesh_history: vec![],
         checks: serde_json::json!({ "error": message }),
     }

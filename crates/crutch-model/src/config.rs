@@ -300,6 +300,13 @@ pub struct GaitConfig {
     /// Four-phase style: the four-bar assembly mode of the first and the
     /// second double support.
     pub double_support_modes: [AssemblyMode; 2],
+    /// Two-phase style: if set, also solve the contact-implicit statement
+    /// (the crutch tips may carry load in stance and the feet in swing,
+    /// under complementarity relaxed by this ε, dimensionless ≥ 0), from the
+    /// two-phase optimum on its final mesh along ε = 1e-3, 1e-4, … down to
+    /// this value; the result reports the double-support time it finds.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_implicit_epsilon: Option<f64>,
     /// If set, the average speed (L1 + L2)/(T1 + T3) is fixed to this value [m/s].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub prescribed_speed_m_per_s: Option<f64>,
@@ -318,6 +325,7 @@ impl Default for GaitConfig {
             touchdown: TouchdownKind::Soft,
             touchdown_speed_tolerance_m_per_s: 0.0,
             double_support_modes: DEFAULT_DOUBLE_SUPPORT_MODES,
+            contact_implicit_epsilon: None,
             prescribed_speed_m_per_s: None,
             prescribed_stride_m: None,
             bounds: Bounds::default(),
@@ -690,6 +698,12 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "four-phase: four-bar assembly mode of the 1st and 2nd double support, \"shoulder-flexed\" (arms forward of the trunk line) or \"shoulder-extended\"",
     ),
     opt(
+        "gait.contact_implicit_epsilon",
+        "-",
+        "two-phase: also solve the contact-implicit statement (tips may carry load in stance, feet in swing; complementarity relaxed by this ε) from the optimum, and report the double support it finds; omit for the spec's statement",
+        "0.000001",
+    ),
+    opt(
         "gait.prescribed_speed_m_per_s",
         "m/s",
         "fix the average speed (L1+L2)/(T1+T3); omit to predict it",
@@ -975,6 +989,22 @@ impl RunConfig {
                     &format!("gait.bounds.{name}"),
                     format!("[{}, {}]", pair[0], pair[1]),
                     "a non-negative lower bound on the step length",
+                ));
+            }
+        }
+        if let Some(e) = g.contact_implicit_epsilon {
+            if !(e.is_finite() && e >= 0.0) {
+                return Err(invalid(
+                    "gait.contact_implicit_epsilon",
+                    e,
+                    "a non-negative complementarity relaxation",
+                ));
+            }
+            if g.style != StyleKind::TwoPhase || g.formulation != FormulationKind::Partitioned {
+                return Err(invalid(
+                    "gait.contact_implicit_epsilon",
+                    e,
+                    "used with style \"two-phase\" and formulation \"partitioned\" only",
                 ));
             }
         }
@@ -1296,6 +1326,23 @@ mod tests {
         let e =
             RunConfig::from_toml_str("[gait.bounds]\nsingle_support_s = [0.0, 2.0]\n").unwrap_err();
         assert!(e.to_string().contains("single_support_s"), "{e}");
+        let e = RunConfig::from_toml_str("[gait]\ncontact_implicit_epsilon = -1e-6\n").unwrap_err();
+        assert!(
+            e.to_string().contains("gait.contact_implicit_epsilon"),
+            "{e}"
+        );
+        let e = RunConfig::from_toml_str(
+            "[gait]\nstyle = \"four-phase\"\ncontact_implicit_epsilon = 1e-6\n",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("two-phase"), "{e}");
+        let e = RunConfig::from_toml_str(
+            "[gait]\ndouble_support_modes = [\"shoulder-flexed\", \"bent\"]\n",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("bent"), "{e}");
+        let c = RunConfig::from_toml_str("[gait]\ncontact_implicit_epsilon = 1e-6\n").unwrap();
+        assert_eq!(c.gait.contact_implicit_epsilon, Some(1e-6));
     }
 
     #[test]

@@ -99,6 +99,7 @@ pub fn style_options_from(cfg: &RunConfig) -> StyleOptions {
         touchdown: cfg.gait.touchdown,
         touchdown_speed_tolerance_m_per_s: cfg.gait.touchdown_speed_tolerance_m_per_s,
         double_support_modes: cfg.gait.double_support_modes,
+        contact_implicit_epsilon: cfg.gait.contact_implicit_epsilon,
         intervals: cfg.mesh.schedule().first().copied().unwrap_or(20).max(2),
         bounds: cfg.gait.bounds.clone(),
         prescribed_speed_m_per_s: cfg.gait.prescribed_speed_m_per_s,
@@ -222,6 +223,34 @@ pub struct GaitMetrics {
     pub shoulder_work_j: f64,
     /// Which bounds are active (within 1e-6 relative), e.g. "L2 lower".
     pub active_bounds: Vec<String>,
+    /// Contact-implicit statement only (empty otherwise): per phase, the
+    /// time in which its potential contact carries more than 1 % of the
+    /// body weight, i.e. the double support found inside the phase [s].
+    pub double_support_s: Vec<f64>,
+}
+
+/// Per phase of a contact-implicit solution, the time [s] in which the
+/// potential contact's normal force exceeds 1 % of the body weight (both
+/// ends of an interval above it); empty if no phase has a potential contact.
+pub fn double_support_time(gp: &GaitProblem, sol: &Solution) -> Vec<f64> {
+    if gp.phases.iter().all(|p| p.layout.potential.is_none()) {
+        return Vec::new();
+    }
+    let threshold = 0.01 * gp.model.derived.m * gp.model.derived.g;
+    gp.phases
+        .iter()
+        .zip(&sol.phases)
+        .map(|(info, ph)| {
+            if info.layout.potential.is_none() {
+                return 0.0;
+            }
+            let k = info.layout.num_accels() + 2 * info.layout.contacts.len() + 1;
+            let loaded = |i: usize| ph.algebraics[i][k] > threshold;
+            (0..ph.tau.len().saturating_sub(1))
+                .filter(|&i| loaded(i) && loaded(i + 1))
+                .fold(0.0, |t, i| t + (ph.tau[i + 1] - ph.tau[i]) * ph.duration)
+        })
+        .collect()
 }
 
 /// The result of a gait solve.
@@ -309,6 +338,7 @@ pub fn metrics(gp: &GaitProblem, sol: &Solution) -> GaitMetrics {
         impact_energy_loss_j: losses,
         shoulder_work_j: work,
         active_bounds: active,
+        double_support_s: double_support_time(gp, sol),
     }
 }
 
@@ -445,6 +475,9 @@ pub fn solve_default(
     let model = Arc::new(CrutchModel::new(params)?);
     let opts = style_options_from(cfg);
     let settings = SolveSettings::from_config(cfg);
+    if let (Some(eps), None) = (opts.contact_implicit_epsilon, warm) {
+        return solve_contact_implicit(model, &opts, &settings, eps);
+    }
     let mut gp = style_for(cfg.gait.style).build(model.clone(), &opts)?;
     if cfg.gait.style == config::StyleKind::FourPhase && warm.is_none() {
         // start the four-phase problem from the two-phase optimum on the first mesh
@@ -464,4 +497,64 @@ pub fn solve_default(
         }
     }
     solve_gait_from(gp, &settings, warm)
+}
+
+/// The contact-implicit two-phase statement
+/// ([`StyleOptions::contact_implicit_epsilon`]) solved the way the spec's
+/// Scholtes relaxation wants it: the spec's two-phase problem first (mesh
+/// continuation of `settings`), then on its final mesh the contact-implicit
+/// problem from that optimum with ε = 1e-3, 1e-4, … down to `epsilon`, each
+/// warm-started from the previous. Returns the last solve (or the first
+/// failure), with the iterations, times and mesh steps of all solves.
+pub fn solve_contact_implicit(
+    model: Arc<CrutchModel>,
+    opts: &StyleOptions,
+    settings: &SolveSettings,
+    epsilon: f64,
+) -> Result<GaitResult, GaitError> {
+    use crate::styles::TwoPhase;
+    let plain = StyleOptions {
+        contact_implicit_epsilon: None,
+        ..opts.clone()
+    };
+    let two = solve_gait(TwoPhase.build(model.clone(), &plain)?, settings)?;
+    if !two.success() {
+        return Ok(two);
+    }
+    let single = SolveSettings {
+        schedule: vec![two.intervals],
+        solve_all: true,
+        ..settings.clone()
+    };
+    let mut path: Vec<f64> = std::iter::successors(Some(1e-3), |e| Some(e * 0.1))
+        .take_while(|&e| e > epsilon * (1.0 + 1e-9))
+        .collect();
+    path.push(epsilon);
+    let (mut history, mut iterations, mut seconds) =
+        (two.mesh_history.clone(), two.iterations, two.solve_seconds);
+    let mut last: Option<GaitResult> = None;
+    for e in path {
+        let o = StyleOptions {
+            contact_implicit_epsilon: Some(e),
+            intervals: two.intervals,
+            ..opts.clone()
+        };
+        let mut gp = TwoPhase.build(model.clone(), &o)?;
+        if last.is_none() {
+            TwoPhase::contact_implicit_guess(&mut gp, &two.solution, 0.0, 0.0);
+        }
+        let mut r = solve_gait_from(gp, &single, last.as_ref().map(|r| &r.solution))?;
+        history.extend(r.mesh_history.iter().cloned());
+        iterations += r.iterations;
+        seconds += r.solve_seconds;
+        r.mesh_history = history.clone();
+        r.iterations = iterations;
+        r.solve_seconds = seconds;
+        let ok = r.success();
+        last = Some(r);
+        if !ok {
+            break;
+        }
+    }
+    Ok(last.expect("the ε path has at least one step"))
 }

@@ -82,6 +82,10 @@ pub struct Summary {
     pub prescribed_stride_m: Option<f64>,
     /// Bounds active at the solution (e.g. "L2 lower"), as reported by the solve.
     pub active_bounds: Vec<String>,
+    /// Contact-implicit statement (`gait.contact_implicit_epsilon`) only:
+    /// per phase, the double support found inside it [s].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub double_support_s: Vec<f64>,
     /// The meshes of the continuation.
     pub mesh_history: Vec<MeshStep>,
     /// Post-check results (spec §5.8) as produced by the checks module.
@@ -161,7 +165,17 @@ impl Summary {
             let paper = name.contains("double").then_some(paper::DOUBLE_SUPPORT_S);
             rows.push(row(&format!("T {name}"), "s", fmt_num(*d, 3), paper, 2));
         }
-        if !self.phase_names.iter().any(|n| n.contains("double")) {
+        if !self.double_support_s.is_empty() {
+            for (name, d) in self.phase_names.iter().zip(&self.double_support_s) {
+                rows.push(row(
+                    &format!("double support in {name}"),
+                    "s",
+                    fmt_num(*d, 3),
+                    Some(paper::DOUBLE_SUPPORT_S),
+                    2,
+                ));
+            }
+        } else if !self.phase_names.iter().any(|n| n.contains("double")) {
             rows.push(TableRow {
                 quantity: "double support".into(),
                 unit: "".into(),
@@ -272,6 +286,7 @@ pub(crate) mod tests_support {
             prescribed_speed_m_per_s: None,
             prescribed_stride_m: None,
             active_bounds: vec!["L2 lower".into()],
+            double_support_s: vec![],
             mesh_history: vec![],
             checks: serde_json::json!({"passed": true}),
         }

@@ -714,3 +714,37 @@ fn potential_contact_rows() {
     // the pose is off the floor and moving, so this load violates rows 3–5
     assert!(tip_y > 0.0 && out[2] > hi[2]);
 }
+
+/// The command line's contact-implicit run (`gait.contact_implicit_epsilon`,
+/// via `gait::solve_default`): the two-phase optimum, then the ε path
+/// 1e-3 … 1e-6 on its final mesh. It converges at every ε, reports no
+/// double support in either phase, J within 1e-3 of the spec's statement,
+/// and passes the post-checks.
+#[test]
+fn contact_implicit_run_reports_no_double_support() {
+    use crutch_model::config::RunConfig;
+    use crutch_model::gait::solve_default;
+    let _serial = serial();
+    let mut cfg = RunConfig::default();
+    cfg.mesh.fixed_intervals = Some(20);
+    cfg.solver.print_level = 0;
+    let plain = solve_default(&cfg.model, &cfg, None).unwrap();
+    cfg.gait.contact_implicit_epsilon = Some(1e-6);
+    let r = solve_default(&cfg.model, &cfg, None).unwrap();
+    report("contact-implicit run", &r);
+    assert!(r.success(), "{:?}", r.status);
+    // the plain solve, then ε = 1e-3, 1e-4, 1e-5, 1e-6
+    assert_eq!(r.mesh_history.len(), plain.mesh_history.len() + 4);
+    assert!(r.gait.phases.iter().all(|p| p.layout.potential.is_some()));
+    assert_eq!(r.metrics.double_support_s.len(), 2);
+    assert!(r.metrics.double_support_s.iter().all(|&t| t == 0.0));
+    assert!(plain.metrics.double_support_s.is_empty());
+    let rel = (r.metrics.objective - plain.metrics.objective).abs() / plain.metrics.objective;
+    assert!(
+        rel < 1e-3,
+        "J {} vs {}",
+        r.metrics.objective,
+        plain.metrics.objective
+    );
+    assert!(r.checks.all_passed);
+}
