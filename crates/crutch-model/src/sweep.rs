@@ -350,8 +350,9 @@ fn csv_text(s: &str) -> String {
 }
 
 /// Writes `sweep.csv`: the parameter values, status, objective, stride,
-/// cycle, speed, L1, L2, the phase durations, peak shoulder moment,
-/// work–energy residual, post-check result, iterations, solve time and error.
+/// cycle, speed, L1, L2, the phase durations, (contact-implicit runs) the
+/// double support inside each phase, peak shoulder moment, work–energy
+/// residual, post-check result, iterations, solve time and error.
 /// Empty cells where a point has no value.
 pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::io::Result<()> {
     let phase_names: Vec<String> = rows
@@ -378,6 +379,17 @@ pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::
         .map(String::from),
     );
     header.extend(phase_names.iter().map(|n| format!("t_{n}_s")));
+    // contact-implicit runs: the double support found inside each phase
+    let with_ds = rows
+        .iter()
+        .filter_map(|r| r.summary.as_ref())
+        .any(|s| !s.double_support_s.is_empty());
+    let n_ds = if with_ds { phase_names.len() } else { 0 };
+    header.extend(
+        phase_names[..n_ds]
+            .iter()
+            .map(|n| format!("double_support_in_{n}_s")),
+    );
     header.extend(
         [
             "peak_shoulder_moment_nm",
@@ -417,6 +429,14 @@ pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::
                             .unwrap_or_default(),
                     );
                 }
+                for i in 0..n_ds {
+                    cells.push(
+                        s.double_support_s
+                            .get(i)
+                            .map(|&v| csv_num(v))
+                            .unwrap_or_default(),
+                    );
+                }
                 cells.push(csv_num(s.peak_shoulder_moment_nm));
                 cells.push(csv_num(s.work_energy_residual));
                 cells.push(s.checks_passed.to_string());
@@ -426,7 +446,7 @@ pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::
             None => {
                 cells.extend(std::iter::repeat_n(
                     String::new(),
-                    6 + phase_names.len() + 5,
+                    6 + phase_names.len() + n_ds + 5,
                 ));
             }
         }
@@ -612,11 +632,31 @@ mod tests {
         let ncol = lines[0].split(',').count();
         assert!(lines[0].starts_with("model.body_mass_kg,model.crutch_shortening_m,chain,status"));
         assert!(lines[0].contains("t_stance-on-feet_s"));
+        assert!(!lines[0].contains("double_support_in"));
         for l in &lines[1..] {
             if !l.contains('"') {
                 assert_eq!(l.split(',').count(), ncol, "{l}");
             }
         }
+        // contact-implicit summaries add a double-support column per phase
+        let mut rows_ds = rows.clone();
+        for r in rows_ds.iter_mut() {
+            if let Some(s) = r.summary.as_mut() {
+                s.double_support_s = vec![0.0, 0.125];
+            }
+        }
+        write_csv(&rows_ds, &params, &dir.join("sweep_ds.csv")).unwrap();
+        let csv = std::fs::read_to_string(dir.join("sweep_ds.csv")).unwrap();
+        let lines: Vec<&str> = csv.lines().collect();
+        assert!(lines[0].contains("double_support_in_stance-on-feet_s"));
+        let ncol_ds = lines[0].split(',').count();
+        assert_eq!(ncol_ds, ncol + 2);
+        for l in &lines[1..] {
+            if !l.contains('"') {
+                assert_eq!(l.split(',').count(), ncol_ds, "{l}");
+            }
+        }
+        assert!(lines.iter().skip(1).any(|l| l.contains(",0.125,")));
         plot(&rows, &params, &dir.join("sweep.svg")).unwrap();
         let c = crate::plots::svg_census(&std::fs::read_to_string(dir.join("sweep.svg")).unwrap());
         for t in ["objective J", "stride L1+L2", "average speed"] {
