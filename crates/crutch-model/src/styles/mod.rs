@@ -208,6 +208,14 @@ impl StyleOptions {
                 "a non-negative length in m",
             );
         }
+        for (field, v) in [
+            ("cycle_closure_tolerance", self.cycle_closure_tolerance),
+            ("feet_lift_off_tolerance", self.feet_lift_off_tolerance),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(field, v, "a non-negative tolerance");
+            }
+        }
         if !(self.touchdown_speed_tolerance_m_per_s.is_finite()
             && self.touchdown_speed_tolerance_m_per_s >= 0.0)
         {
@@ -747,5 +755,52 @@ pub fn layout_of(phase: Phase, formulation: Formulation) -> Layout {
         floor: floor_of(phase),
         assembly: crate::config::AssemblyMode::ShoulderFlexed,
         potential: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each bad option is rejected with its field named; the defaults pass.
+    #[test]
+    fn bad_style_options_name_the_field() {
+        assert!(StyleOptions::default().validate().is_ok());
+        let cases: Vec<(&str, StyleOptions)> = vec![
+            (
+                "intervals",
+                StyleOptions {
+                    intervals: 1,
+                    ..Default::default()
+                },
+            ),
+            (
+                "contact_implicit_epsilon",
+                StyleOptions {
+                    contact_implicit_epsilon: Some(-1e-6),
+                    ..Default::default()
+                },
+            ),
+            (
+                "cycle_closure_tolerance",
+                StyleOptions {
+                    cycle_closure_tolerance: f64::NAN,
+                    ..Default::default()
+                },
+            ),
+            (
+                "feet_lift_off_tolerance",
+                StyleOptions {
+                    feet_lift_off_tolerance: -1.0,
+                    ..Default::default()
+                },
+            ),
+        ];
+        for (field, o) in cases {
+            match o.validate() {
+                Err(StyleError::Invalid { field: f, .. }) => assert_eq!(f, field),
+                other => panic!("{field}: {other:?}"),
+            }
+        }
     }
 }
