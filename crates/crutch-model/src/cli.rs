@@ -163,6 +163,7 @@ pub fn summary_from(res: &GaitResult, cfg: &RunConfig) -> Summary {
         prescribed_stride_m: cfg.gait.prescribed_stride_m,
         active_bounds: m.active_bounds.clone(),
         double_support_s: m.double_support_s.clone(),
+        potential_impulse_n_s: m.potential_impulse_n_s.clone(),
         mesh_history: res.mesh_history.clone(),
         checks: serde_json::to_value(&res.checks).unwrap_or(serde_json::Value::Null),
     }
@@ -196,6 +197,7 @@ pub fn failed_summary(status: &str, message: &str, cfg: &RunConfig) -> Summary {
         prescribed_stride_m: cfg.gait.prescribed_stride_m,
         active_bounds: vec![],
         double_support_s: vec![],
+        potential_impulse_n_s: vec![],
         mesh_history: vec![],
         checks: serde_json::json!({ "error": message }),
     }

@@ -227,14 +227,21 @@ pub struct GaitMetrics {
     /// time in which its potential contact carries more than 1 % of the
     /// body weight, i.e. the double support found inside the phase [s].
     pub double_support_s: Vec<f64>,
+    /// Contact-implicit statement only (empty otherwise): per phase, the
+    /// normal impulse ∫λy dt of its potential contact (trapezoid over the
+    /// collocation points) [N s]; it also shows loads at isolated points,
+    /// which `double_support_s` does not count.
+    pub potential_impulse_n_s: Vec<f64>,
 }
 
-/// Per phase of a contact-implicit solution, the time [s] in which the
+/// Per phase of a contact-implicit solution: the time [s] in which the
 /// potential contact's normal force exceeds 1 % of the body weight (both
-/// ends of an interval above it); empty if no phase has a potential contact.
-pub fn double_support_time(gp: &GaitProblem, sol: &Solution) -> Vec<f64> {
+/// ends of an interval above it), and its normal impulse ∫λy dt [N s]
+/// (trapezoid over the points). Both empty if no phase has a potential
+/// contact.
+pub fn double_support_time(gp: &GaitProblem, sol: &Solution) -> (Vec<f64>, Vec<f64>) {
     if gp.phases.iter().all(|p| p.layout.potential.is_none()) {
-        return Vec::new();
+        return (Vec::new(), Vec::new());
     }
     let threshold = 0.01 * gp.model.derived.m * gp.model.derived.g;
     gp.phases
@@ -242,15 +249,20 @@ pub fn double_support_time(gp: &GaitProblem, sol: &Solution) -> Vec<f64> {
         .zip(&sol.phases)
         .map(|(info, ph)| {
             if info.layout.potential.is_none() {
-                return 0.0;
+                return (0.0, 0.0);
             }
             let k = info.layout.num_accels() + 2 * info.layout.contacts.len() + 1;
-            let loaded = |i: usize| ph.algebraics[i][k] > threshold;
-            (0..ph.tau.len().saturating_sub(1))
-                .filter(|&i| loaded(i) && loaded(i + 1))
-                .fold(0.0, |t, i| t + (ph.tau[i + 1] - ph.tau[i]) * ph.duration)
+            let f = |i: usize| ph.algebraics[i][k];
+            (0..ph.tau.len().saturating_sub(1)).fold((0.0, 0.0), |(t, j), i| {
+                let h = (ph.tau[i + 1] - ph.tau[i]) * ph.duration;
+                let loaded = f(i) > threshold && f(i + 1) > threshold;
+                (
+                    t + if loaded { h } else { 0.0 },
+                    j + 0.5 * (f(i) + f(i + 1)) * h,
+                )
+            })
         })
-        .collect()
+        .unzip()
 }
 
 /// The result of a gait solve.
@@ -326,6 +338,7 @@ pub fn metrics(gp: &GaitProblem, sol: &Solution) -> GaitMetrics {
     if fine.iter().any(|p| (p.tau.abs() - 200.0).abs() < 1e-3) {
         active.push("tau".into());
     }
+    let ds = double_support_time(gp, sol);
     GaitMetrics {
         objective: effort / stride,
         stride_m: stride,
@@ -338,7 +351,8 @@ pub fn metrics(gp: &GaitProblem, sol: &Solution) -> GaitMetrics {
         impact_energy_loss_j: losses,
         shoulder_work_j: work,
         active_bounds: active,
-        double_support_s: double_support_time(gp, sol),
+        double_support_s: ds.0,
+        potential_impulse_n_s: ds.1,
     }
 }
 

@@ -86,6 +86,10 @@ pub struct Summary {
     /// per phase, the double support found inside it [s].
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub double_support_s: Vec<f64>,
+    /// Contact-implicit statement only: per phase, the normal impulse
+    /// ∫λy dt of the potential contact [N s].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub potential_impulse_n_s: Vec<f64>,
     /// The meshes of the continuation.
     pub mesh_history: Vec<MeshStep>,
     /// Post-check results (spec §5.8) as produced by the checks module.
@@ -173,6 +177,15 @@ impl Summary {
                     fmt_num(*d, 3),
                     Some(paper::DOUBLE_SUPPORT_S),
                     2,
+                ));
+            }
+            for (name, j) in self.phase_names.iter().zip(&self.potential_impulse_n_s) {
+                rows.push(row(
+                    &format!("potential-contact impulse in {name}"),
+                    "N s",
+                    fmt_num(*j, 3),
+                    None,
+                    0,
                 ));
             }
         } else if !self.phase_names.iter().any(|n| n.contains("double")) {
@@ -287,6 +300,7 @@ pub(crate) mod tests_support {
             prescribed_stride_m: None,
             active_bounds: vec!["L2 lower".into()],
             double_support_s: vec![],
+            potential_impulse_n_s: vec![],
             mesh_history: vec![],
             checks: serde_json::json!({"passed": true}),
         }

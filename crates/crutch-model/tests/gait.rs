@@ -738,6 +738,17 @@ fn contact_implicit_run_reports_no_double_support() {
     assert!(r.gait.phases.iter().all(|p| p.layout.potential.is_some()));
     assert_eq!(r.metrics.double_support_s.len(), 2);
     assert!(r.metrics.double_support_s.iter().all(|&t| t == 0.0));
+    // no load at isolated points either: the potential impulse is below
+    // 1e-3 of the impact impulses' scale (tens of N s)
+    assert_eq!(r.metrics.potential_impulse_n_s.len(), 2);
+    assert!(
+        r.metrics
+            .potential_impulse_n_s
+            .iter()
+            .all(|&j| j.abs() < 0.05),
+        "{:?}",
+        r.metrics.potential_impulse_n_s
+    );
     assert!(plain.metrics.double_support_s.is_empty());
     let rel = (r.metrics.objective - plain.metrics.objective).abs() / plain.metrics.objective;
     assert!(
