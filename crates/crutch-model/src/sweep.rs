@@ -351,7 +351,8 @@ fn csv_text(s: &str) -> String {
 
 /// Writes `sweep.csv`: the parameter values, status, objective, stride,
 /// cycle, speed, L1, L2, the phase durations, (contact-implicit runs) the
-/// double support inside each phase, peak shoulder moment, work–energy
+/// double support inside each phase and the potential contact's impulse,
+/// peak shoulder moment, work–energy
 /// residual, post-check result, iterations, solve time and error.
 /// Empty cells where a point has no value.
 pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::io::Result<()> {
@@ -389,6 +390,11 @@ pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::
         phase_names[..n_ds]
             .iter()
             .map(|n| format!("double_support_in_{n}_s")),
+    );
+    header.extend(
+        phase_names[..n_ds]
+            .iter()
+            .map(|n| format!("potential_impulse_in_{n}_n_s")),
     );
     header.extend(
         [
@@ -429,13 +435,10 @@ pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::
                             .unwrap_or_default(),
                     );
                 }
-                for i in 0..n_ds {
-                    cells.push(
-                        s.double_support_s
-                            .get(i)
-                            .map(|&v| csv_num(v))
-                            .unwrap_or_default(),
-                    );
+                for v in [&s.double_support_s, &s.potential_impulse_n_s] {
+                    for i in 0..n_ds {
+                        cells.push(v.get(i).map(|&x| csv_num(x)).unwrap_or_default());
+                    }
                 }
                 cells.push(csv_num(s.peak_shoulder_moment_nm));
                 cells.push(csv_num(s.work_energy_residual));
@@ -446,7 +449,7 @@ pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::
             None => {
                 cells.extend(std::iter::repeat_n(
                     String::new(),
-                    6 + phase_names.len() + n_ds + 5,
+                    6 + phase_names.len() + 2 * n_ds + 5,
                 ));
             }
         }
@@ -643,6 +646,7 @@ mod tests {
         for r in rows_ds.iter_mut() {
             if let Some(s) = r.summary.as_mut() {
                 s.double_support_s = vec![0.0, 0.125];
+                s.potential_impulse_n_s = vec![0.5, 2.5];
             }
         }
         write_csv(&rows_ds, &params, &dir.join("sweep_ds.csv")).unwrap();
@@ -650,7 +654,8 @@ mod tests {
         let lines: Vec<&str> = csv.lines().collect();
         assert!(lines[0].contains("double_support_in_stance-on-feet_s"));
         let ncol_ds = lines[0].split(',').count();
-        assert_eq!(ncol_ds, ncol + 2);
+        assert!(lines[0].contains("potential_impulse_in_swing-on-crutches_n_s"));
+        assert_eq!(ncol_ds, ncol + 4);
         for l in &lines[1..] {
             if !l.contains('"') {
                 assert_eq!(l.split(',').count(), ncol_ds, "{l}");
