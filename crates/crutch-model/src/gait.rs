@@ -540,10 +540,7 @@ pub fn solve_contact_implicit(
         solve_all: true,
         ..settings.clone()
     };
-    let mut path: Vec<f64> = std::iter::successors(Some(1e-3), |e| Some(e * 0.1))
-        .take_while(|&e| e > epsilon * (1.0 + 1e-9))
-        .collect();
-    path.push(epsilon);
+    let path = epsilon_path(epsilon);
     let (mut history, mut iterations, mut seconds) =
         (two.mesh_history.clone(), two.iterations, two.solve_seconds);
     let mut last: Option<GaitResult> = None;
@@ -571,4 +568,35 @@ pub fn solve_contact_implicit(
         }
     }
     Ok(last.expect("the ε path has at least one step"))
+}
+
+/// The relaxations of [`solve_contact_implicit`]: 1e-3, 1e-4, … while above
+/// both `epsilon` and 1e-8, then `epsilon` itself.
+pub fn epsilon_path(epsilon: f64) -> Vec<f64> {
+    let mut path: Vec<f64> = std::iter::successors(Some(1e-3), |e| Some(e * 0.1))
+        .take_while(|&e| e > epsilon.max(1e-8) * (1.0 + 1e-9))
+        .collect();
+    path.push(epsilon);
+    path
+}
+
+#[cfg(test)]
+mod tests {
+    use super::epsilon_path;
+
+    #[test]
+    fn epsilon_paths_end_at_the_target() {
+        let close = |a: &[f64], b: &[f64]| {
+            a.len() == b.len()
+                && a.iter()
+                    .zip(b)
+                    .all(|(x, y)| (x - y).abs() <= 1e-12 * y.abs())
+        };
+        assert!(close(&epsilon_path(1e-6), &[1e-3, 1e-4, 1e-5, 1e-6]));
+        assert!(close(&epsilon_path(1e-2), &[1e-2]));
+        assert!(close(&epsilon_path(5e-4), &[1e-3, 5e-4]));
+        let zero = epsilon_path(0.0);
+        assert_eq!(zero.len(), 6);
+        assert_eq!(*zero.last().unwrap(), 0.0);
+    }
 }
