@@ -123,7 +123,7 @@ impl Layout {
     /// Number of algebraic variables (accelerations + 2 per contact,
     /// closed or potential).
     pub fn num_algebraics(&self) -> usize {
-        self.num_accels() + 2 * self.force_contacts().len()
+        self.num_accels() + 2 * (self.contacts.len() + usize::from(self.potential.is_some()))
     }
     /// Contacts whose forces enter the equations of motion: the closed ones
     /// and the potential one, in the order of λ in `z`.
@@ -304,14 +304,16 @@ impl PhaseFunction for Eom {
         let m = &self.ctx.model;
         let (q, v) = self.layout.q_v(m, a.x, a.p);
         let acc = self.layout.accel(m, &q, &v, a.z);
-        let r = m.eom_residual(
-            &q,
-            &v,
-            &acc,
-            a.u[0],
-            &self.layout.force_contacts(),
-            self.layout.lambdas(a.z),
-        );
+        // the closed contacts, plus the potential one (no allocation
+        // without it: this runs at every point of every evaluation)
+        let with_potential;
+        let contacts: &[Contact] = if self.layout.potential.is_some() {
+            with_potential = self.layout.force_contacts();
+            &with_potential
+        } else {
+            &self.layout.contacts
+        };
+        let r = m.eom_residual(&q, &v, &acc, a.u[0], contacts, self.layout.lambdas(a.z));
         out[..5].copy_from_slice(&r);
         for (i, &c) in self.layout.acceleration_contacts().iter().enumerate() {
             let cj = m.contact_jacobian(c, &q);
