@@ -197,6 +197,23 @@ impl CrutchModel {
         contacts: &[Contact],
         lambda: &[D],
     ) -> [D; 5] {
+        self.eom_residual_with(q, v, a, tau, contacts, None, lambda)
+    }
+
+    /// [`CrutchModel::eom_residual`] with the first contact's Jacobian
+    /// `first_jacobian` already known (e.g. from
+    /// [`CrutchModel::anchored_state`]), so it is not evaluated again.
+    #[allow(clippy::too_many_arguments)]
+    pub fn eom_residual_with<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        q: &[D; 5],
+        v: &[D; 5],
+        a: &[D; 5],
+        tau: D,
+        contacts: &[Contact],
+        first_jacobian: Option<&[[D; 5]; 2]>,
+        lambda: &[D],
+    ) -> [D; 5] {
         let (m, k, mut ke) = self.planar.dynamics_terms(q, v);
         let mh = self.hip_moment(q, v);
         for i in 0..5 {
@@ -207,7 +224,10 @@ impl CrutchModel {
             r[i] = dot5(&m[i], a) + k[i] - ke[i] - tau * SHOULDER_MAP[i];
         }
         for (ci, &c) in contacts.iter().enumerate() {
-            let cj = self.contact_jacobian(c, q);
+            let cj = match first_jacobian {
+                Some(j) if ci == 0 => *j,
+                _ => self.contact_jacobian(c, q),
+            };
             for i in 0..5 {
                 r[i] -= cj[0][i] * lambda[2 * ci] + cj[1][i] * lambda[2 * ci + 1];
             }
@@ -296,6 +316,58 @@ impl CrutchModel {
         ]
     }
 
+    /// Coordinate partitioning in one kinematics pass: from the angles and
+    /// their rates, with `contact` held at `point`, the full `q` and `q̇`
+    /// (as [`CrutchModel::place_on_contact`] and
+    /// [`CrutchModel::consistent_velocity`]) and the contact's Jacobian `C`
+    /// and `Ċ q̇`, which do not depend on x, y.
+    #[allow(clippy::type_complexity)]
+    pub fn anchored_state<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        angles: &[D; 3],
+        rates: &[D; 3],
+        contact: Contact,
+        point: [D; 2],
+    ) -> ([D; 5], [D; 5], [[D; 5]; 2], [D; 2]) {
+        let q0 = [D::zero(), D::zero(), angles[0], angles[1], angles[2]];
+        let w = [D::zero(), D::zero(), rates[0], rates[1], rates[2]];
+        let (r, cj, bias) = self.planar.contact_kinematics(contact, &q0, &w);
+        let q = [
+            point[0] - r[0],
+            point[1] - r[1],
+            angles[0],
+            angles[1],
+            angles[2],
+        ];
+        let mut v = w;
+        for row in 0..2 {
+            let mut s = D::zero();
+            for j in 0..3 {
+                s += cj[row][2 + j] * rates[j];
+            }
+            v[row] = -s;
+        }
+        (q, v, cj, bias)
+    }
+
+    /// Full accelerations from the angular ones with `C q̈ + Ċ q̇ = 0`, for a
+    /// known `C` and `Ċ q̇` (see [`CrutchModel::anchored_state`]).
+    pub fn consistent_acceleration_with<D: DualNum<Primitive = f64> + Copy>(
+        cj: &[[D; 5]; 2],
+        bias: &[D; 2],
+        alpha: &[D; 3],
+    ) -> [D; 5] {
+        let mut a = [D::zero(), D::zero(), alpha[0], alpha[1], alpha[2]];
+        for r in 0..2 {
+            let mut s = bias[r];
+            for j in 0..3 {
+                s += cj[r][2 + j] * alpha[j];
+            }
+            a[r] = -s;
+        }
+        a
+    }
+
     /// Full velocities from the angular rates with `C_contact q̇ = 0`
     /// (`[ẋ, ẏ] = −C[:, 2..] ω`, since `C = [I₂ | ∗]`).
     pub fn consistent_velocity<D: DualNum<Primitive = f64> + Copy>(
@@ -326,15 +398,7 @@ impl CrutchModel {
     ) -> [D; 5] {
         let cj = self.contact_jacobian(contact, q);
         let bias = self.contact_bias(contact, q, v);
-        let mut a = [D::zero(), D::zero(), alpha[0], alpha[1], alpha[2]];
-        for r in 0..2 {
-            let mut s = bias[r];
-            for j in 0..3 {
-                s += cj[r][2 + j] * alpha[j];
-            }
-            a[r] = -s;
-        }
-        a
+        Self::consistent_acceleration_with(&cj, &bias, alpha)
     }
 
     /// The closed four-bar of double support (feet at `foot`, crutch tips

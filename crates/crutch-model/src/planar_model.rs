@@ -154,6 +154,25 @@ impl PlanarCrutch {
     }
 
     /// Contact Jacobian, 2×5.
+    /// Position, Jacobian and `J̇ q̇` of a contact point in one pass (one
+    /// evaluation of the angles' sines and cosines).
+    pub fn contact_kinematics<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        c: Contact,
+        q: &[D; 5],
+        v: &[D; 5],
+    ) -> ([D; 2], [[D; 5]; 2], [D; 2]) {
+        let mut j = [D::zero(); 10];
+        let (pos, bias) = self
+            .model
+            .point_kinematics(self.point(c), q, v, &mut j)
+            .unwrap_or(([nan(), nan()], [nan(), nan()]));
+        let mut out = [[D::zero(); 5]; 2];
+        out[0].copy_from_slice(&j[..5]);
+        out[1].copy_from_slice(&j[5..]);
+        (pos, out, bias)
+    }
+
     pub fn contact_jacobian<D: DualNum<Primitive = f64> + Copy>(
         &self,
         c: Contact,

@@ -414,3 +414,31 @@ fn four_bar_minimal_coordinates() {
         close("four-bar pose derivative", &dq, &v1, 1e-9);
     }
 }
+
+/// The one-pass partitioned kinematics equal the separate calls.
+#[test]
+fn anchored_state_matches_the_separate_kinematics() {
+    let md = model();
+    for (contact, angles, rates, pt) in [
+        (Contact::Foot, [0.3, -0.1, -0.2], [0.5, 0.2, -1.0], [0.0, 0.0]),
+        (Contact::Tip, [-0.2, -0.4, 0.3], [-1.1, 0.7, 2.0], [0.6, 0.0]),
+    ] {
+        let (q, v, cj, bias) = md.anchored_state(&angles, &rates, contact, pt);
+        let q2 = md.place_on_contact(&angles, contact, pt);
+        let v2 = md.consistent_velocity(&q2, &rates, contact);
+        close("q", &q, &q2, 1e-14);
+        close("v", &v, &v2, 1e-14);
+        let cj2 = md.contact_jacobian(contact, &q2);
+        for r in 0..2 {
+            close("C", &cj[r], &cj2[r], 1e-14);
+        }
+        close("bias", &bias, &md.contact_bias(contact, &q2, &v2), 1e-14);
+        let alpha = [0.4, -2.0, 1.5];
+        close(
+            "acceleration",
+            &CrutchModel::consistent_acceleration_with(&cj, &bias, &alpha),
+            &md.consistent_acceleration(&q2, &v2, &alpha, contact),
+            1e-13,
+        );
+    }
+}

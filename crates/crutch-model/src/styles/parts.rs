@@ -180,10 +180,7 @@ impl Layout {
         }
         let (q, v) = match self.formulation {
             Formulation::Partitioned => {
-                let anchor = self.contacts[0];
-                let pt = [self.floor[0].x(p), D::zero()];
-                let q = model.place_on_contact(&[x[0], x[1], x[2]], anchor, pt);
-                let v = model.consistent_velocity(&q, &[x[3], x[4], x[5]], anchor);
+                let (q, v, _, _) = self.anchored(model, x, p);
                 (q, v)
             }
             Formulation::Full => {
@@ -195,6 +192,25 @@ impl Layout {
             }
         };
         (q, v, None)
+    }
+
+    /// Partitioned single support: `(q, q̇)` with the anchor's Jacobian `C`
+    /// and `Ċ q̇`, from one kinematics pass
+    /// ([`CrutchModel::anchored_state`]).
+    #[allow(clippy::type_complexity)]
+    pub fn anchored<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        model: &CrutchModel,
+        x: &[D],
+        p: &[D],
+    ) -> ([D; 5], [D; 5], [[D; 5]; 2], [D; 2]) {
+        let pt = [self.floor[0].x(p), D::zero()];
+        model.anchored_state(
+            &[x[0], x[1], x[2]],
+            &[x[3], x[4], x[5]],
+            self.contacts[0],
+            pt,
+        )
     }
 
     /// Full accelerations q̈ from `(q, q̇)` and the algebraics `z`.
@@ -302,8 +318,23 @@ impl PhaseFunction for Eom {
     }
     fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
         let m = &self.ctx.model;
-        let (q, v) = self.layout.q_v(m, a.x, a.p);
-        let acc = self.layout.accel(m, &q, &v, a.z);
+        let single_partitioned =
+            self.layout.formulation == Formulation::Partitioned && !self.layout.is_four_bar();
+        // a partitioned single support: one kinematics pass gives q, q̇, the
+        // anchor's C and Ċ q̇ for the accelerations and the residual
+        let (q, v, anchor) = if single_partitioned {
+            let (q, v, cj, bias) = self.layout.anchored(m, a.x, a.p);
+            (q, v, Some((cj, bias)))
+        } else {
+            let (q, v) = self.layout.q_v(m, a.x, a.p);
+            (q, v, None)
+        };
+        let acc = match &anchor {
+            Some((cj, bias)) => {
+                CrutchModel::consistent_acceleration_with(cj, bias, &[a.z[0], a.z[1], a.z[2]])
+            }
+            None => self.layout.accel(m, &q, &v, a.z),
+        };
         // the closed contacts, plus the potential one (no allocation
         // without it: this runs at every point of every evaluation)
         let with_potential;
@@ -313,7 +344,15 @@ impl PhaseFunction for Eom {
         } else {
             &self.layout.contacts
         };
-        let r = m.eom_residual(&q, &v, &acc, a.u[0], contacts, self.layout.lambdas(a.z));
+        let r = m.eom_residual_with(
+            &q,
+            &v,
+            &acc,
+            a.u[0],
+            contacts,
+            anchor.as_ref().map(|(cj, _)| cj),
+            self.layout.lambdas(a.z),
+        );
         out[..5].copy_from_slice(&r);
         for (i, &c) in self.layout.acceleration_contacts().iter().enumerate() {
             let cj = m.contact_jacobian(c, &q);
