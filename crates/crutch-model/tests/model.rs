@@ -420,8 +420,18 @@ fn four_bar_minimal_coordinates() {
 fn anchored_state_matches_the_separate_kinematics() {
     let md = model();
     for (contact, angles, rates, pt) in [
-        (Contact::Foot, [0.3, -0.1, -0.2], [0.5, 0.2, -1.0], [0.0, 0.0]),
-        (Contact::Tip, [-0.2, -0.4, 0.3], [-1.1, 0.7, 2.0], [0.6, 0.0]),
+        (
+            Contact::Foot,
+            [0.3, -0.1, -0.2],
+            [0.5, 0.2, -1.0],
+            [0.0, 0.0],
+        ),
+        (
+            Contact::Tip,
+            [-0.2, -0.4, 0.3],
+            [-1.1, 0.7, 2.0],
+            [0.6, 0.0],
+        ),
     ] {
         let (q, v, cj, bias) = md.anchored_state(&angles, &rates, contact, pt);
         let q2 = md.place_on_contact(&angles, contact, pt);
