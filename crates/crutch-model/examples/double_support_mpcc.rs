@@ -135,7 +135,13 @@ fn main() {
 
 fn row(name: &str, eps: Option<f64>, r: &GaitResult, model: &CrutchModel) {
     let mg = model.derived.m * model.derived.g;
-    let mut ds = [0.0; 2];
+    // double-support time per phase as the run reports it (empty for the
+    // spec's statement)
+    let ds: Vec<f64> = if r.metrics.double_support_s.is_empty() {
+        vec![0.0; 2]
+    } else {
+        r.metrics.double_support_s.clone()
+    };
     let mut peak = [0.0f64; 2];
     for (k, ph) in r.solution.phases.iter().enumerate() {
         let layout = &r.gait.phases[k].layout;
@@ -167,13 +173,7 @@ fn row(name: &str, eps: Option<f64>, r: &GaitResult, model: &CrutchModel) {
             "    {}: work of the potential contact {work:.3} J; under load max speed {vmax:.2e} m/s, max height {ymax:.2e} m; ∫τ² = {:.1}",
             r.gait.phases[k].name, ph.integrals[0]
         );
-        for i in 0..ph.tau.len() {
-            let ly = ph.algebraics[i][off + 1];
-            peak[k] = peak[k].max(ly);
-            if i + 1 < ph.tau.len() && ly > 0.01 * mg && ph.algebraics[i + 1][off + 1] > 0.01 * mg {
-                ds[k] += (ph.tau[i + 1] - ph.tau[i]) * ph.duration;
-            }
-        }
+        peak[k] = ph.algebraics.iter().map(|z| z[off + 1]).fold(0.0, f64::max);
     }
     let d = &r.metrics.phase_durations_s;
     let l = &r.metrics.step_lengths_m;

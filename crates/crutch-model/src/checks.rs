@@ -180,66 +180,60 @@ pub fn post_checks_with(
             tol.impact_velocity
                 .max(1e-6 * (1.0 + v.iter().fold(0.0f64, |s, x| s.max(x.abs()))))
         };
+        // the fields common to every case; the match fills in the rest
+        let base = ImpactCheck {
+            event: e.name.clone(),
+            keep_both_old_normal_impulse_ns: f64::NAN,
+            keep_both_new_normal_impulse_ns: f64::NAN,
+            keep_both_consistent: false,
+            release_new_normal_impulse_ns: f64::NAN,
+            release_old_normal_velocity_m_per_s: f64::NAN,
+            release_consistent: false,
+            style_uses_release: e.release,
+            post_velocity_mismatch: f64::NAN,
+            energy_loss_j: loss,
+            soft_touchdown: e.soft,
+            touchdown_speed_m_per_s: touchdown_speed,
+            keep_both_cone_deg: cone_deg,
+            passed: false,
+        };
         let ic = match a {
-            Some(a) if e.soft => ImpactCheck {
-                event: e.name.clone(),
-                keep_both_old_normal_impulse_ns: a.keep_both_old_normal_impulse,
-                keep_both_new_normal_impulse_ns: a.keep_both_new_normal_impulse,
-                keep_both_consistent: a.keep_both_consistent,
-                release_new_normal_impulse_ns: a.release_new_normal_impulse,
-                release_old_normal_velocity_m_per_s: a.release_old_normal_velocity,
-                release_consistent: a.release_consistent,
-                style_uses_release: false,
-                post_velocity_mismatch: jump,
-                energy_loss_j: loss,
-                soft_touchdown: true,
-                touchdown_speed_m_per_s: touchdown_speed,
-                keep_both_cone_deg: cone_deg,
-                passed: touchdown_speed <= tol.drift_velocity_m_per_s && jump <= vel_tol(&post.v),
-            },
             Some(a) => {
-                let used = if e.release { &a.release } else { &a.keep_both };
-                let mismatch = (0..5)
-                    .map(|i| (used.v_plus[i] - post.v[i]).abs())
-                    .fold(0.0, f64::max);
-                let (used_ok, other_ok) = if e.release {
-                    (a.release_consistent, a.keep_both_consistent)
-                } else {
-                    (a.keep_both_consistent, a.release_consistent)
-                };
-                ImpactCheck {
-                    event: e.name.clone(),
+                let analysed = ImpactCheck {
                     keep_both_old_normal_impulse_ns: a.keep_both_old_normal_impulse,
                     keep_both_new_normal_impulse_ns: a.keep_both_new_normal_impulse,
                     keep_both_consistent: a.keep_both_consistent,
                     release_new_normal_impulse_ns: a.release_new_normal_impulse,
                     release_old_normal_velocity_m_per_s: a.release_old_normal_velocity,
                     release_consistent: a.release_consistent,
-                    style_uses_release: e.release,
-                    post_velocity_mismatch: mismatch,
-                    energy_loss_j: loss,
-                    soft_touchdown: false,
-                    touchdown_speed_m_per_s: touchdown_speed,
-                    keep_both_cone_deg: cone_deg,
-                    passed: used_ok && !other_ok && mismatch <= vel_tol(&post.v),
+                    ..base
+                };
+                if e.soft {
+                    ImpactCheck {
+                        style_uses_release: false,
+                        post_velocity_mismatch: jump,
+                        passed: touchdown_speed <= tol.drift_velocity_m_per_s
+                            && jump <= vel_tol(&post.v),
+                        ..analysed
+                    }
+                } else {
+                    let used = if e.release { &a.release } else { &a.keep_both };
+                    let mismatch = (0..5)
+                        .map(|i| (used.v_plus[i] - post.v[i]).abs())
+                        .fold(0.0, f64::max);
+                    let (used_ok, other_ok) = if e.release {
+                        (a.release_consistent, a.keep_both_consistent)
+                    } else {
+                        (a.keep_both_consistent, a.release_consistent)
+                    };
+                    ImpactCheck {
+                        post_velocity_mismatch: mismatch,
+                        passed: used_ok && !other_ok && mismatch <= vel_tol(&post.v),
+                        ..analysed
+                    }
                 }
             }
-            None => ImpactCheck {
-                event: e.name.clone(),
-                keep_both_old_normal_impulse_ns: f64::NAN,
-                keep_both_new_normal_impulse_ns: f64::NAN,
-                keep_both_consistent: false,
-                release_new_normal_impulse_ns: f64::NAN,
-                release_old_normal_velocity_m_per_s: f64::NAN,
-                release_consistent: false,
-                style_uses_release: e.release,
-                post_velocity_mismatch: f64::NAN,
-                energy_loss_j: loss,
-                soft_touchdown: e.soft,
-                touchdown_speed_m_per_s: touchdown_speed,
-                keep_both_cone_deg: cone_deg,
-                passed: false,
-            },
+            None => base,
         };
         impacts.push(ic);
     }

@@ -339,29 +339,24 @@ impl CrutchModel {
             angles[1],
             angles[2],
         ];
-        let mut v = w;
-        for row in 0..2 {
-            let mut s = D::zero();
-            for j in 0..3 {
-                s += cj[row][2 + j] * rates[j];
-            }
-            v[row] = -s;
-        }
+        let v = Self::complete_from_angles(&cj, &[D::zero(); 2], rates);
         (q, v, cj, bias)
     }
 
-    /// Full accelerations from the angular ones with `C q̈ + Ċ q̇ = 0`, for a
-    /// known `C` and `Ċ q̇` (see [`CrutchModel::anchored_state`]).
-    pub fn consistent_acceleration_with<D: DualNum<Primitive = f64> + Copy>(
+    /// The full 5-vector from its three angular components `w`, with the
+    /// x, y components from `C w + b = 0` for a contact Jacobian `C` (whose
+    /// x, y block is I₂): velocities with `b = 0`, accelerations with
+    /// `b = Ċ q̇` (see [`CrutchModel::anchored_state`]).
+    pub fn complete_from_angles<D: DualNum<Primitive = f64> + Copy>(
         cj: &[[D; 5]; 2],
-        bias: &[D; 2],
-        alpha: &[D; 3],
+        b: &[D; 2],
+        w: &[D; 3],
     ) -> [D; 5] {
-        let mut a = [D::zero(), D::zero(), alpha[0], alpha[1], alpha[2]];
+        let mut a = [D::zero(), D::zero(), w[0], w[1], w[2]];
         for r in 0..2 {
-            let mut s = bias[r];
+            let mut s = b[r];
             for j in 0..3 {
-                s += cj[r][2 + j] * alpha[j];
+                s += cj[r][2 + j] * w[j];
             }
             a[r] = -s;
         }
@@ -377,15 +372,7 @@ impl CrutchModel {
         contact: Contact,
     ) -> [D; 5] {
         let cj = self.contact_jacobian(contact, q);
-        let mut v = [D::zero(), D::zero(), rates[0], rates[1], rates[2]];
-        for r in 0..2 {
-            let mut s = D::zero();
-            for j in 0..3 {
-                s += cj[r][2 + j] * rates[j];
-            }
-            v[r] = -s;
-        }
-        v
+        Self::complete_from_angles(&cj, &[D::zero(); 2], rates)
     }
 
     /// Full accelerations from the angular ones with `C q̈ + Ċ q̇ = 0`.
@@ -398,7 +385,7 @@ impl CrutchModel {
     ) -> [D; 5] {
         let cj = self.contact_jacobian(contact, q);
         let bias = self.contact_bias(contact, q, v);
-        Self::consistent_acceleration_with(&cj, &bias, alpha)
+        Self::complete_from_angles(&cj, &bias, alpha)
     }
 
     /// The closed four-bar of double support (feet at `foot`, crutch tips
@@ -406,9 +393,11 @@ impl CrutchModel {
     /// coordinate of the double-support phases. The hip is at
     /// `foot − l3 e(θ)`, the shoulder at the intersection of the circles of
     /// radius `l2s` about the hip and `l1` about the tip, on the side
-    /// `mode = ±1` of the hip → tip line (the assembly mode: +1 when the
-    /// tips are ahead of the feet, −1 when behind; it cannot change without
-    /// passing the singular pose where trunk and crutch are collinear).
+    /// `mode = ±1` of the hip → tip line (the assembly mode: +1 with the
+    /// shoulder flexed, σ − φ > 0, −1 extended; see
+    /// [`crate::config::AssemblyMode`] and [`CrutchModel::assembly_side`]; it
+    /// cannot change without passing the singular pose where trunk and
+    /// crutch are collinear).
     ///
     /// Returns `(q, h²)`, with `h` [m] the distance of the shoulder from the
     /// hip → tip line: `h² > 0` for a regular pose; `h² < 0` means the

@@ -713,6 +713,35 @@ fn potential_contact_rows() {
     }
     // the pose is off the floor and moving, so this load violates rows 3–5
     assert!(tip_y > 0.0 && out[2] > hi[2]);
+    // the potential force enters the equations of motion as −C_Tᵀ λ_T
+    let eom = crutch_model::styles::parts::Eom {
+        ctx: Ctx { model: md.clone() },
+        layout: layout.clone(),
+    };
+    let eval = |z: &[f64]| {
+        let mut r = [0.0; 5];
+        eom.eval(
+            &PointArgs {
+                t: 0.1,
+                x: &x,
+                xdot: &[],
+                u: &[0.0],
+                z,
+                p: &p,
+            },
+            &mut r,
+        );
+        r
+    };
+    let mut z0 = z;
+    z0[5] = 0.0;
+    z0[6] = 0.0;
+    let (r1, r0) = (eval(&z), eval(&z0));
+    let ct = md.contact_jacobian(Contact::Tip, &q);
+    for i in 0..5 {
+        let want = -(ct[0][i] * 50.0 + ct[1][i] * ly);
+        assert!((r1[i] - r0[i] - want).abs() < 1e-9, "EOM row {i}");
+    }
 }
 
 /// The command line's contact-implicit run (`gait.contact_implicit_epsilon`,

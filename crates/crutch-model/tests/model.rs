@@ -446,7 +446,7 @@ fn anchored_state_matches_the_separate_kinematics() {
         let alpha = [0.4, -2.0, 1.5];
         close(
             "acceleration",
-            &CrutchModel::consistent_acceleration_with(&cj, &bias, &alpha),
+            &CrutchModel::complete_from_angles(&cj, &bias, &alpha),
             &md.consistent_acceleration(&q2, &v2, &alpha, contact),
             1e-13,
         );

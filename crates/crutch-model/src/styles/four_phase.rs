@@ -202,12 +202,21 @@ impl GaitStyle for FourPhase {
                 hi,
             )
             .with_nominal(nom);
-            if let TransitionKind::StrikeKeepBoth { new, old } = kind {
+            let keep_both = matches!(kind, TransitionKind::StrikeKeepBoth { .. });
+            let strike = match kind {
+                TransitionKind::StrikeKeepBoth { new, old }
+                | TransitionKind::SoftStrike { new, old } => Some((new, old)),
+                _ => None,
+            };
+            if let (true, Some((new, old))) = (keep_both, strike) {
                 let tag = |c: Contact| if c == Contact::Tip { "T" } else { "F" };
                 let mut vars = impulse_vars(tag(new), mg);
                 vars.extend(impulse_vars(tag(old), mg));
                 ev = ev.with_variables(vars);
-                let e = pb.add_event(ev);
+            }
+            let e = pb.add_event(ev);
+            event_variables.resize(e + 1, None);
+            if let Some((new, old)) = strike {
                 strikes.push(EventInfo {
                     name: name.into(),
                     index: e,
@@ -216,26 +225,11 @@ impl GaitStyle for FourPhase {
                     new,
                     old,
                     release: false,
-                    soft: false,
+                    soft: !keep_both,
                 });
-                event_variables.resize(e + 1, None);
+            }
+            if keep_both {
                 event_variables[e] = Some(vec![-0.02 * mg, 0.07 * mg, 0.0, 0.01 * mg]);
-            } else if let TransitionKind::SoftStrike { new, old } = kind {
-                let e = pb.add_event(ev);
-                strikes.push(EventInfo {
-                    name: name.into(),
-                    index: e,
-                    pre_phase: idx[a],
-                    post_phase: idx[b],
-                    new,
-                    old,
-                    release: false,
-                    soft: true,
-                });
-                event_variables.resize(e + 1, None);
-            } else {
-                let e = pb.add_event(ev);
-                event_variables.resize(e + 1, None);
             }
         }
         add_cost_and_prescriptions(&mut pb, opts, 4);

@@ -331,7 +331,7 @@ impl PhaseFunction for Eom {
         };
         let acc = match &anchor {
             Some((cj, bias)) => {
-                CrutchModel::consistent_acceleration_with(cj, bias, &[a.z[0], a.z[1], a.z[2]])
+                CrutchModel::complete_from_angles(cj, bias, &[a.z[0], a.z[1], a.z[2]])
             }
             None => self.layout.accel(m, &q, &v, a.z),
         };
