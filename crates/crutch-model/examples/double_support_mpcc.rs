@@ -29,6 +29,12 @@
 //! into the four-phase style's phases and solves that problem from it.
 //! `REFINE=40,80` re-solves the last ε on finer meshes.
 //!
+//! `FORCE_DS=d,β` imposes a double support: in both single supports the
+//! potential contact must carry at least β m g over the last `d` seconds
+//! (`λy ≥ β m g w(t)`, w a smooth step of 5 ms width), so the optimiser
+//! has to find the cheapest gait that has one. `LIFT=step` makes
+//! `TO_FOUR` use lift-offs by a moment step.
+//!
 //! `SEED` (a fraction, e.g. 0.2) seeds the first solve with a double
 //! support: the potential contact's λy guess is 0.3 m g over that final
 //! fraction of each single support (the trajectories stay the two-phase
@@ -93,6 +99,7 @@ fn main() {
         let mut o = opts.clone();
         o.contact_implicit_epsilon = Some(e);
         let mut gp = TwoPhase.build(model.clone(), &o).expect("problem");
+        force_double_support(&mut gp, mg);
         if prev.is_none() && std::env::var("SEED_FOUR").is_ok() {
             let Some(four) = relaxed_four_phase(&model, &opts, &settings, &two) else {
                 println!("no relaxed four-phase solution to seed from");
@@ -123,13 +130,86 @@ fn main() {
             let mut o = opts.clone();
             o.intervals = m;
             o.contact_implicit_epsilon = Some(e);
-            let gp = TwoPhase.build(model.clone(), &o).expect("problem");
+            let mut gp = TwoPhase.build(model.clone(), &o).expect("problem");
+            force_double_support(&mut gp, mg);
             let mut s = settings.clone();
             s.schedule = vec![m];
             let r = solve_gait_from(gp, &s, prev.as_ref()).expect("solve");
             row(&format!("contact-implicit, N = {m}"), Some(e), &r, &model);
             prev = Some(r.solution);
         }
+    }
+}
+
+/// `FORCE_DS=d,β`: the potential contact of each single support carries at
+/// least β m g over the phase's last d seconds.
+fn force_double_support(gp: &mut crutch_model::styles::GaitProblem, mg: f64) {
+    let Ok(spec) = std::env::var("FORCE_DS") else {
+        return;
+    };
+    let v: Vec<f64> = spec
+        .split(',')
+        .map(|x| x.parse().expect("FORCE_DS: d,β"))
+        .collect();
+    let (window_s, beta) = (v[0], v[1]);
+    for k in 0..gp.phases.len() {
+        let layout = gp.phases[k].layout.clone();
+        if layout.potential.is_none() {
+            continue;
+        }
+        let name = gp.problem.phases()[k].name().to_string();
+        let param = gp
+            .problem
+            .parameters()
+            .iter()
+            .position(|p| p.name == format!("T {name} (copy)"))
+            .expect("duration copy");
+        let offset = layout.num_accels() + 2 * layout.contacts.len() + 1;
+        gp.problem
+            .phase_mut(k)
+            .expect("phase")
+            .add_scaled_path_constraint(
+                "forced double support",
+                ForcedLoad {
+                    offset,
+                    param,
+                    window_s,
+                    load_n: beta * mg,
+                },
+                vec![0.0],
+                vec![f64::INFINITY],
+                vec![mg],
+            );
+    }
+}
+
+/// `λy − load · w(t) ≥ 0`, `w = ½(1 + tanh((t − T + d)/5 ms))`.
+struct ForcedLoad {
+    offset: usize,
+    param: usize,
+    window_s: f64,
+    load_n: f64,
+}
+
+impl ocp_core::PhaseFunction for ForcedLoad {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        a: &ocp_core::PointArgs<'_, D>,
+        out: &mut [D],
+    ) {
+        let x = (a.t - a.p[self.param] + self.window_s) / 0.005;
+        // flat beyond ±30 widths (avoids overflow in the derivatives)
+        let w = if x.re() > 30.0 {
+            D::one()
+        } else if x.re() < -30.0 {
+            D::zero()
+        } else {
+            x.tanh() * 0.5 + 0.5
+        };
+        out[0] = a.z[self.offset] - w * self.load_n;
     }
 }
 
@@ -416,6 +496,9 @@ fn to_four_phase(
     let mut o = opts.clone();
     o.contact_implicit_epsilon = None;
     o.double_support_modes = modes;
+    if std::env::var("LIFT").is_ok_and(|v| v == "step") {
+        o.lift_off = crutch_model::config::LiftOffKind::MomentStep;
+    }
     o.double_support_intervals = (opts.intervals / 2).max(5);
     let mut gp = FourPhase
         .build(model.clone(), &o)

@@ -51,6 +51,10 @@
 //!   with a free start, its soft touchdown and the double support to its
 //!   lift-off, as one problem (`HALF_TH`, `HALF_THD`: guess of the double
 //!   support's end angle [deg] and rate);
+//! - `GUESS=L1,L2,T1,T3`: the key-pose guess's step lengths [m] and
+//!   single-support durations [s] (with `COLD=1`);
+//! - `TRAP=1`: trapezoidal transcription;
+//! - `LIFT=step`: lift-offs by a moment step (`gait.lift_off = "moment-step"`);
 //! - `STANCE_FREE_START=1`: the chain's stance has only its end fixed;
 //! - output: `PRINT_ENDS=1` prints the angles and rates at every phase's
 //!   ends; `DIAG=1` lists the event names and the largest violations after a failure;
@@ -139,6 +143,9 @@ fn main() {
     if let Ok(t) = std::env::var("SS_MIN") {
         cfg.gait.bounds.single_support_s[0] = t.parse().expect("SS_MIN");
     }
+    if std::env::var("LIFT").is_ok_and(|v| v == "step") {
+        cfg.gait.lift_off = crutch_model::config::LiftOffKind::MomentStep;
+    }
     let model = Arc::new(CrutchModel::new(&cfg.model).expect("default parameters"));
     let mut opts = style_options_from(&cfg);
     opts.intervals = n;
@@ -151,6 +158,9 @@ fn main() {
         ..SolveSettings::from_config(&cfg)
     };
     settings.nlp.print_level = 0;
+    if std::env::var("TRAP").is_ok() {
+        settings.transcription = ocp_core::TranscriptionKind::Trapezoidal;
+    }
     if std::env::var("ADAPTIVE").is_ok() {
         settings.nlp.mu_strategy = nlp_ipm::MuStrategy::Adaptive;
     }
@@ -351,6 +361,13 @@ fn main() {
     let mut prev: Option<ocp_core::Solution> = None;
     for (step, (t, closure, tau)) in steps.into_iter().enumerate() {
         let mut o = opts.clone();
+        if let Ok(g) = std::env::var("GUESS") {
+            let v: Vec<f64> = g
+                .split(',')
+                .map(|x| x.parse().expect("GUESS: L1,L2,T1,T3"))
+                .collect();
+            (o.guess_l1_m, o.guess_l2_m, o.guess_t1_s, o.guess_t3_s) = (v[0], v[1], v[2], v[3]);
+        }
         o.touchdown_speed_tolerance_m_per_s = t;
         if let Some(c) = closure {
             o.cycle_closure_tolerance = c;
@@ -1562,7 +1579,10 @@ fn half_cycle(
         b.double_support_s,
         b,
         0.0,
-        Some(double.contacts()[0]),
+        Some((
+            double.contacts()[0],
+            crutch_model::config::LiftOffKind::ForceFree,
+        )),
     )
     .ok()?;
     let tr = Transition {

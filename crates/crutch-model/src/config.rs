@@ -120,6 +120,32 @@ impl StyleKind {
     }
 }
 
+/// How the four-phase style leaves double support at its two lift-offs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum LiftOffKind {
+    /// The spec's §5.1 statement: the opening contact's whole force
+    /// vanishes at the end of the double support (`λ_old = 0`), the
+    /// lift-off of a continuous shoulder moment.
+    #[default]
+    ForceFree,
+    /// The shoulder moment may step at the lift-off, as at every event: the
+    /// opening contact may carry a force up to the event, and the released
+    /// point must not accelerate into the floor afterwards
+    /// (`ÿ_P(0⁺) ≥ 0`). Contains [`LiftOffKind::ForceFree`].
+    MomentStep,
+}
+
+impl LiftOffKind {
+    /// Name as in the configuration.
+    pub fn name(self) -> &'static str {
+        match self {
+            LiftOffKind::ForceFree => "force-free",
+            LiftOffKind::MomentStep => "moment-step",
+        }
+    }
+}
+
 /// How the four-phase style enters double support at its two strikes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
@@ -293,6 +319,8 @@ pub struct GaitConfig {
     pub formulation: FormulationKind,
     /// Four-phase style: how double support is entered at the strikes.
     pub touchdown: TouchdownKind,
+    /// Four-phase style: how double support is left at the lift-offs.
+    pub lift_off: LiftOffKind,
     /// Four-phase soft touchdowns: allowed residual velocity of the
     /// touching-down contact, per component [m/s] (0: at rest, exact; a
     /// positive value is a relaxation for continuation studies).
@@ -323,6 +351,7 @@ impl Default for GaitConfig {
             style: StyleKind::TwoPhase,
             formulation: FormulationKind::Partitioned,
             touchdown: TouchdownKind::Soft,
+            lift_off: LiftOffKind::ForceFree,
             touchdown_speed_tolerance_m_per_s: 0.0,
             double_support_modes: DEFAULT_DOUBLE_SUPPORT_MODES,
             contact_implicit_epsilon: None,
@@ -686,6 +715,11 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "gait.touchdown",
         "-",
         "four-phase strikes: \"soft\" (touchdown at rest, default) or \"keep-both-impact\" (spec form; almost no feasible interior)",
+    ),
+    k(
+        "gait.lift_off",
+        "-",
+        "four-phase lift-offs: \"force-free\" (spec: the opening contact's force vanishes, default) or \"moment-step\" (the shoulder moment may step; the released point must not accelerate into the floor)",
     ),
     k(
         "gait.touchdown_speed_tolerance_m_per_s",
@@ -1341,6 +1375,10 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("bent"), "{e}");
+        let e = RunConfig::from_toml_str("[gait]\nlift_off = \"jump\"\n").unwrap_err();
+        assert!(e.to_string().contains("jump"), "{e}");
+        let c = RunConfig::from_toml_str("[gait]\nlift_off = \"moment-step\"\n").unwrap();
+        assert_eq!(c.gait.lift_off, LiftOffKind::MomentStep);
         let c = RunConfig::from_toml_str("[gait]\ncontact_implicit_epsilon = 1e-6\n").unwrap();
         assert_eq!(c.gait.contact_implicit_epsilon, Some(1e-6));
     }

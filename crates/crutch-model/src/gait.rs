@@ -97,6 +97,7 @@ pub fn style_options_from(cfg: &RunConfig) -> StyleOptions {
     StyleOptions {
         formulation: cfg.gait.formulation,
         touchdown: cfg.gait.touchdown,
+        lift_off: cfg.gait.lift_off,
         touchdown_speed_tolerance_m_per_s: cfg.gait.touchdown_speed_tolerance_m_per_s,
         double_support_modes: cfg.gait.double_support_modes,
         contact_implicit_epsilon: cfg.gait.contact_implicit_epsilon,

@@ -443,3 +443,134 @@ fn strike_into_double_support_keeps_the_assembly_mode() {
         }
     }
 }
+
+/// The lift-off by a moment step: its row is the released foot's vertical
+/// acceleration at the start of the swing under the swing's moment τ⁺
+/// (checked against a finite difference of the foot's velocity along the
+/// simulated swing), its continuity rows hold for a continuous state, and
+/// the moment decides: some τ⁺ lift the feet, others would drive them
+/// into the floor.
+#[test]
+fn moment_step_lift_off_row_is_the_released_contact_acceleration() {
+    use crutch_model::config::AssemblyMode;
+    use crutch_model::model::Phase;
+    use crutch_model::styles::layout_of;
+    use crutch_model::styles::parts::{
+        Ctx, FloorPoint, Formulation, Transition, TransitionKind, TransitionOptions,
+    };
+    use ocp_core::{BoundaryArgs, BoundaryFunction, EndpointArgs};
+    use std::sync::Arc;
+    let md = Arc::new(model(true));
+    let (l1, l2) = (0.465, 0.2);
+    let mut pre = layout_of(Phase::DoubleSupport1, Formulation::Partitioned);
+    pre.assembly = AssemblyMode::ShoulderFlexed;
+    let post = layout_of(Phase::SwingOnCrutches, Formulation::Partitioned);
+    let tr = Transition {
+        ctx: Ctx { model: md.clone() },
+        pre: pre.clone(),
+        post: post.clone(),
+        kind: TransitionKind::LiftOffByMomentStep { old: Contact::Foot },
+        new_floor: FloorPoint::L1,
+        opts: TransitionOptions {
+            impulse_friction: false,
+            mu: 0.8,
+            shift_stride: false,
+            touchdown_speed_tolerance: 0.0,
+            continuity_tolerance: 0.0,
+        },
+    };
+    let (lo, hi) = tr.bounds();
+    assert_eq!((lo.last(), hi.last()), (Some(&0.0), Some(&f64::INFINITY)));
+    let p = [l1, l2, 0.3, 0.1];
+    let (q, h2): ([f64; 5], f64) = md.four_bar_pose(-0.1, [0.0, 0.0], [l1, 0.0], 1.0);
+    assert!(h2 > 0.0);
+    let v = md.four_bar_velocity(&q, -1.2);
+    let x_pre = pre.states_from(&q, &v);
+    let x_post = post.states_from(&q, &v);
+    let z_pre = vec![0.0; pre.num_algebraics()];
+    let (mut lifts, mut presses) = (0, 0);
+    for k in -10..=10 {
+        let tau = 15.0 * k as f64;
+        let (a, lam) = md
+            .constrained_accel(&q, &v, tau, &[Contact::Tip])
+            .expect("regular");
+        let z_post = post.algebraics_from(&a, &lam);
+        let eps = [
+            EndpointArgs {
+                x: &x_pre,
+                u: &[0.0],
+                z: &z_pre,
+            },
+            EndpointArgs {
+                x: &x_post,
+                u: &[tau],
+                z: &z_post,
+            },
+        ];
+        let no_integrals: [&[f64]; 0] = [];
+        let args = BoundaryArgs {
+            endpoints: &eps,
+            t0: &[0.0, 0.0],
+            duration: &[0.1, 0.3],
+            integrals: &no_integrals,
+            p: &p,
+            v: &[],
+        };
+        let mut out = vec![0.0; tr.num_outputs()];
+        tr.eval(&args, &mut out);
+        let last = out.len() - 1;
+        for (i, r) in out[..last].iter().enumerate() {
+            assert!(r.abs() < 1e-12, "continuity row {i}: {r}");
+        }
+        // the foot's vertical acceleration by a finite difference of its
+        // velocity along the swing (RK4 step of h with the moment τ)
+        let h = 1e-6;
+        let f = |z: &[f64; 10]| {
+            let qq: [f64; 5] = z[..5].try_into().unwrap();
+            let vv: [f64; 5] = z[5..].try_into().unwrap();
+            let (aa, _) = md
+                .constrained_accel(&qq, &vv, tau, &[Contact::Tip])
+                .unwrap();
+            let mut d = [0.0; 10];
+            d[..5].copy_from_slice(&vv);
+            d[5..].copy_from_slice(&aa);
+            d
+        };
+        let mut z0 = [0.0; 10];
+        z0[..5].copy_from_slice(&q);
+        z0[5..].copy_from_slice(&v);
+        let add = |z: &[f64; 10], d: &[f64; 10], s: f64| {
+            let mut r = *z;
+            for i in 0..10 {
+                r[i] += s * d[i];
+            }
+            r
+        };
+        let k1 = f(&z0);
+        let k2 = f(&add(&z0, &k1, h / 2.0));
+        let k3 = f(&add(&z0, &k2, h / 2.0));
+        let k4 = f(&add(&z0, &k3, h));
+        let mut z1 = z0;
+        for i in 0..10 {
+            z1[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        let vy = |z: &[f64; 10]| {
+            let qq: [f64; 5] = z[..5].try_into().unwrap();
+            let vv: [f64; 5] = z[5..].try_into().unwrap();
+            md.contact_velocity(Contact::Foot, &qq, &vv)[1]
+        };
+        assert!(vy(&z0).abs() < 1e-12, "the foot rests at the lift-off");
+        let a_fd = (vy(&z1) - vy(&z0)) / h;
+        assert!(
+            (out[last] - a_fd).abs() < 1e-4 * (1.0 + a_fd.abs()),
+            "τ = {tau}: row {} vs finite difference {a_fd}",
+            out[last]
+        );
+        if out[last] > 0.0 {
+            lifts += 1;
+        } else {
+            presses += 1;
+        }
+    }
+    assert!(lifts > 0 && presses > 0, "lifts {lifts}, presses {presses}");
+}

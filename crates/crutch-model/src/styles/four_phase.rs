@@ -66,7 +66,7 @@ use super::{
     EventInfo, GaitProblem, GaitStyle, KeyPoses, PhaseInfo, StyleError, StyleOptions,
     add_contact_phase, layout_of, phase_guess_from_angles, piecewise_angles,
 };
-use crate::config::TouchdownKind;
+use crate::config::{LiftOffKind, TouchdownKind};
 use crate::model::{Contact, CrutchModel, Phase};
 
 /// Four-phase swing-through gait with double support (keep-both impacts).
@@ -109,7 +109,7 @@ impl GaitStyle for FourPhase {
                 (opts.intervals, opts.bounds.single_support_s)
             };
             // the anchor of a double support lifts off at its end
-            let lifts_off = double.then(|| ph.contacts()[0]);
+            let lifts_off = double.then(|| (ph.contacts()[0], opts.lift_off));
             idx.push(add_contact_phase(
                 &mut pb,
                 &model,
@@ -147,6 +147,10 @@ impl GaitStyle for FourPhase {
                 ("E1 crutch strike (keep both)", "E2 foot strike (keep both)")
             }
         };
+        let lift_off = |old| match opts.lift_off {
+            LiftOffKind::ForceFree => TransitionKind::LiftOff { old },
+            LiftOffKind::MomentStep => TransitionKind::LiftOffByMomentStep { old },
+        };
         let transitions = [
             (
                 e1_name,
@@ -160,7 +164,7 @@ impl GaitStyle for FourPhase {
                 "lift-off feet",
                 1,
                 2,
-                TransitionKind::LiftOff { old: Contact::Foot },
+                lift_off(Contact::Foot),
                 FloorPoint::L1,
                 Some(false),
             ),
@@ -176,7 +180,7 @@ impl GaitStyle for FourPhase {
                 "lift-off crutches",
                 3,
                 0,
-                TransitionKind::LiftOff { old: Contact::Tip },
+                lift_off(Contact::Tip),
                 FloorPoint::Origin,
                 Some(true),
             ),
@@ -387,7 +391,7 @@ pub fn double_support_alone(
         [0.02, max_duration_s],
         bounds,
         0.0,
-        Some(opening),
+        Some((opening, LiftOffKind::ForceFree)),
     )?;
     pb.add_event(Event::equality(
         "lift-off: force of the opening contact zero at the end",

@@ -91,6 +91,8 @@ pub struct StyleOptions {
     pub prescribed_stride_m: Option<f64>,
     /// Four-phase style: how double support is entered at the strikes.
     pub touchdown: crate::config::TouchdownKind,
+    /// Four-phase style: how double support is left at the lift-offs.
+    pub lift_off: crate::config::LiftOffKind,
     /// Four-phase soft touchdowns: allowed residual velocity of the
     /// touching-down contact, per component [m/s] (0: exact; see
     /// [`parts::TransitionOptions::touchdown_speed_tolerance`]).
@@ -150,6 +152,7 @@ impl Default for StyleOptions {
             prescribed_speed_m_per_s: None,
             prescribed_stride_m: None,
             touchdown: crate::config::TouchdownKind::Soft,
+            lift_off: crate::config::LiftOffKind::ForceFree,
             touchdown_speed_tolerance_m_per_s: 0.0,
             double_support_modes: crate::config::DEFAULT_DOUBLE_SUPPORT_MODES,
             cycle_closure_tolerance: 0.0,
@@ -365,9 +368,12 @@ fn deg(v: [f64; 2]) -> (f64, f64) {
 /// `[∫τ², ∫τ(σ̇ − φ̇)]` and outputs. Returns the phase index.
 ///
 /// `lifts_off`: the contact of `layout` that opens when the phase ends (a
-/// double support ending in a lift-off event, which imposes `λ = 0` at the
-/// end point); its unilateral and friction rows then hold on all points
-/// but the last ([`parts::ReleaseWindow`]).
+/// double support ending in a lift-off event) and the kind of lift-off. A
+/// force-free lift-off imposes `λ = 0` at the end point, and the contact's
+/// unilateral and friction rows then hold on all points but the last
+/// ([`parts::ReleaseWindow`]); after a moment-step lift-off they hold on
+/// every point. Either way the phase gets a static copy of its duration,
+/// so the parameter layout does not depend on the kind.
 #[allow(clippy::too_many_arguments)]
 pub fn add_contact_phase(
     problem: &mut Problem,
@@ -378,10 +384,11 @@ pub fn add_contact_phase(
     duration: [f64; 2],
     bounds: &Bounds,
     clearance_relaxation_m: f64,
-    lifts_off: Option<Contact>,
+    lifts_off: Option<(Contact, crate::config::LiftOffKind)>,
 ) -> Result<usize, StyleError> {
     let bounds_relax = clearance_relaxation_m;
-    let releasing = lifts_off.and_then(|c| layout.contacts.iter().position(|&k| k == c));
+    let releasing = lifts_off.and_then(|(c, _)| layout.contacts.iter().position(|&k| k == c));
+    let windowed = lifts_off.is_some_and(|(_, k)| k == crate::config::LiftOffKind::ForceFree);
     // a copy of the duration as a static parameter, for interior-only
     // clearance and for the end-point window of a lifting contact
     let clearance_duration_param = if layout.swinging().is_some() || releasing.is_some() {
@@ -529,7 +536,7 @@ pub fn add_contact_phase(
     let nominal = eom.nominal();
     ph.add_scaled_path_constraint("eom", eom, vec![0.0; n_eom], vec![0.0; n_eom], nominal);
     let nc = layout.contacts.len();
-    let release = match (releasing, clearance_duration_param) {
+    let release = match (releasing.filter(|_| windowed), clearance_duration_param) {
         (Some(contact), Some(param)) => Some(parts::ReleaseWindow {
             contact,
             param,

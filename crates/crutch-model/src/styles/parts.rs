@@ -704,6 +704,21 @@ pub enum TransitionKind {
         /// The contact that opens.
         old: Contact,
     },
+    /// Lift-off of `old` by a step of the shoulder moment (end of double
+    /// support): position and velocity are continuous, τ may jump at the
+    /// event (as at every event, and as at a soft strike, where the new
+    /// contact's force may start at any value), and the opening contact's
+    /// force just before the event is whatever the double support's
+    /// dynamics give (≥ 0 and inside the friction cone, like on every other
+    /// point). The event is consistent with the unilateral contact iff the
+    /// contact point, released with the post phase's moment, does not
+    /// accelerate into the floor: `(C_old q̈⁺ + Ċ_old q̇⁺)_y ≥ 0` (the
+    /// complementarity `0 ≤ λ_y ⟂ ÿ_P ≥ 0` on the post side; 1 row). With
+    /// a continuous moment this is [`TransitionKind::LiftOff`].
+    LiftOffByMomentStep {
+        /// The contact that opens.
+        old: Contact,
+    },
 }
 
 /// Options of a transition event.
@@ -743,6 +758,8 @@ pub struct TransitionOptions {
 ///    (2, within ± the tolerance);
 /// 5. impacts: approach `(C_new q̇⁻)_y ≤ 0` (1);
 /// 6. release: old contact separates `(C_old q̇⁺)_y ≥ 0` (1); lift-off: `λ_old⁻ = 0` (2);
+///    lift-off by a moment step: the released point accelerates upward,
+///    `(C_old q̈⁺ + Ċ_old q̇⁺)_y ≥ 0` (1);
 /// 7. optional impulse friction cone (2 per post contact);
 /// 8. strikes into a four-bar: the pre pose is in the four-bar's assembly
 ///    mode, `mode · (signed shoulder offset from the hip → tip line) ≥ 0`
@@ -770,7 +787,9 @@ impl Transition {
         match self.kind {
             TransitionKind::StrikeRelease { new, .. } => vec![new],
             TransitionKind::StrikeKeepBoth { new, old } => vec![new, old],
-            TransitionKind::SoftStrike { .. } | TransitionKind::LiftOff { .. } => vec![],
+            TransitionKind::SoftStrike { .. }
+            | TransitionKind::LiftOff { .. }
+            | TransitionKind::LiftOffByMomentStep { .. } => vec![],
         }
     }
 
@@ -795,7 +814,10 @@ impl Transition {
 
     /// A contact touches down (position condition on the new contact).
     fn is_strike(&self) -> bool {
-        !matches!(self.kind, TransitionKind::LiftOff { .. })
+        !matches!(
+            self.kind,
+            TransitionKind::LiftOff { .. } | TransitionKind::LiftOffByMomentStep { .. }
+        )
     }
 
     /// An impulsive strike (momentum rows instead of velocity continuity).
@@ -865,6 +887,10 @@ impl Transition {
             }
             TransitionKind::SoftStrike { .. } => {}
             TransitionKind::LiftOff { .. } => eq(2, &mut lo, &mut up),
+            TransitionKind::LiftOffByMomentStep { .. } => {
+                lo.push(0.0);
+                up.push(f64::INFINITY);
+            }
         }
         if self.opts.impulse_friction {
             let n = 2 * self.impulse_contacts().len();
@@ -900,6 +926,7 @@ impl Transition {
             TransitionKind::StrikeKeepBoth { .. } => n.push(1.0),
             TransitionKind::SoftStrike { .. } => {}
             TransitionKind::LiftOff { .. } => n.extend([d.m * d.g; 2]),
+            TransitionKind::LiftOffByMomentStep { .. } => n.push(d.g),
         }
         if self.opts.impulse_friction {
             n.extend(std::iter::repeat_n(d.m, 2 * self.impulse_contacts().len()));
@@ -1019,6 +1046,18 @@ impl BoundaryFunction for Transition {
                     .unwrap_or(0);
                 put(self.pre.lambdas(pre.z)[2 * idx], out);
                 put(self.pre.lambdas(pre.z)[2 * idx + 1], out);
+            }
+            TransitionKind::LiftOffByMomentStep { old } => {
+                // the released point's vertical acceleration at the post
+                // phase's start, with the post phase's moment
+                let acc = self.post.accel(m, &qp, &vp, post.z);
+                let cj = m.contact_jacobian(old, &qp);
+                let bias = m.contact_bias(old, &qp, &vp);
+                let mut ay = bias[1];
+                for j in 0..5 {
+                    ay += cj[1][j] * acc[j];
+                }
+                put(ay, out);
             }
         }
         if self.opts.impulse_friction {
