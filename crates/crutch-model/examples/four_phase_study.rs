@@ -58,7 +58,10 @@
 //! - `STANCE_FREE_START=1`: the chain's stance has only its end fixed;
 //! - output: `PRINT_ENDS=1` prints the angles and rates at every phase's
 //!   ends; `DIAG=1` lists the event names and the largest violations after a failure;
-//!   `SCAN_STEPS=1` scans the zero-force states over (L1, L2); `SUB=1`
+//!   `SOFT_ENDS=stance|swing` solves one single support whose swinging
+//!   contact rests on the floor at both ends;
+//!   `ADMISSIBLE=1` maps the double-support states that admit a motion
+//!   (`ADM_L=L1,L2`); `SCAN_STEPS=1` scans the zero-force states over (L1, L2); `SUB=1`
 //!   solves the first double support alone instead (`SUB2=1`: the second;
 //!   `SUB_TH`, `SUB_THD`, `SUB_T0`, `SUB_T`: guess and duration bound).
 use std::sync::Arc;
@@ -271,6 +274,14 @@ fn main() {
     }
     if std::env::var("SUB").is_ok() {
         ds1_subproblem(&model, &cfg, &settings, l1, l2, n);
+        return;
+    }
+    if let Ok(which) = std::env::var("SOFT_ENDS") {
+        soft_ends(&model, &cfg, &settings, &r2, which == "swing", n);
+        return;
+    }
+    if std::env::var("ADMISSIBLE").is_ok() {
+        admissible_maps(&model, &cfg, l1, l2);
         return;
     }
     if std::env::var("SCAN_STEPS").is_ok() {
@@ -723,6 +734,114 @@ fn print_violations(nlp: &ocp_core::OcpNlp, count: usize) {
             gu[j],
             nlp.describe_constraint(j)
         );
+    }
+}
+
+/// `ADMISSIBLE=1`: which double-support states (θ, θ̇) admit a motion at
+/// all. In a closed four-bar the five equations of motion fix both contact
+/// forces for a given moment τ (θ̈ follows), so the forces are affine in τ;
+/// the state is admissible iff some |τ| ≤ τ_max keeps both normal forces
+/// ≥ 0 and both forces in their friction cones. Prints a map per double
+/// support and assembly mode (`#` admissible, `.` not, blank: the four-bar
+/// does not close), over θ ∈ [−40°, 40°] and θ̇ ∈ [−4, 4] rad/s.
+/// `ADM_L=L1,L2` replaces the two-phase optimum's step lengths.
+fn admissible_maps(m: &CrutchModel, cfg: &RunConfig, l1: f64, l2: f64) {
+    let (l1, l2) = std::env::var("ADM_L")
+        .ok()
+        .map(|v| {
+            let x: Vec<f64> = v.split(',').map(|s| s.parse().expect("ADM_L")).collect();
+            (x[0], x[1])
+        })
+        .unwrap_or((l1, l2));
+    let mu = m.params.friction_coefficient;
+    let tau_max = cfg.gait.bounds.tau_nm[1];
+    println!(
+        "\n## admissible double-support states (L1 = {l1:.3}, L2 = {l2:.3} m, |τ| ≤ {tau_max} N m, μ = {mu}); rows θ̇ from 4 (top) to −4 rad/s, columns θ from −40° to 40°"
+    );
+    let contacts = [Contact::Foot, Contact::Tip];
+    for (name, foot, tip) in [("DS1", 0.0, l1), ("DS2", l1 + l2, l1)] {
+        for mode in [1.0, -1.0] {
+            println!(
+                "- {name}, {}:",
+                if mode > 0.0 {
+                    "shoulder flexed"
+                } else {
+                    "shoulder extended"
+                }
+            );
+            let mut count = (0, 0);
+            for iw in (-16..=16).rev() {
+                let w = 0.25 * iw as f64;
+                let mut line = String::new();
+                for it in -16..=16 {
+                    let th = (2.5 * it as f64).to_radians();
+                    let (q, h2) = m.four_bar_pose(th, [foot, 0.0], [tip, 0.0], mode);
+                    if h2.is_nan() || h2 <= 1e-4 {
+                        line.push(' ');
+                        continue;
+                    }
+                    let v = m.four_bar_velocity(&q, w);
+                    // (θ̈, λ_F, λ_T) as an affine function of τ
+                    let solve = |tau: f64| -> Option<[f64; 5]> {
+                        let res = |z: &[f64; 5]| {
+                            let acc = m.four_bar_acceleration(&q, &v, z[0]);
+                            m.eom_residual(&q, &v, &acc, tau, &contacts, &z[1..])
+                        };
+                        let r0 = res(&[0.0; 5]);
+                        let mut a = vec![0.0; 25];
+                        for j in 0..5 {
+                            let mut e = [0.0; 5];
+                            e[j] = 1.0;
+                            let r = res(&e);
+                            for i in 0..5 {
+                                a[i * 5 + j] = r[i] - r0[i];
+                            }
+                        }
+                        let mut b: Vec<f64> = r0.iter().map(|x| -x).collect();
+                        crutch_model::linalg::solve_dense(5, &mut a, &mut b)?;
+                        Some([b[0], b[1], b[2], b[3], b[4]])
+                    };
+                    let (Some(z0), Some(z1)) = (solve(0.0), solve(1.0)) else {
+                        line.push(' ');
+                        continue;
+                    };
+                    // rows g(τ) = g0 + τ g1 ≤ 0
+                    let rows = |z: &[f64; 5]| {
+                        [
+                            -z[2],
+                            -z[4],
+                            z[1] - mu * z[2],
+                            -z[1] - mu * z[2],
+                            z[3] - mu * z[4],
+                            -z[3] - mu * z[4],
+                        ]
+                    };
+                    let (g0, ga) = (rows(&z0), rows(&z1));
+                    let (mut lo, mut hi) = (-tau_max, tau_max);
+                    for k in 0..6 {
+                        let slope = ga[k] - g0[k];
+                        if slope.abs() < 1e-12 {
+                            if g0[k] > 0.0 {
+                                lo = f64::INFINITY;
+                            }
+                        } else if slope > 0.0 {
+                            hi = hi.min(-g0[k] / slope);
+                        } else {
+                            lo = lo.max(-g0[k] / slope);
+                        }
+                    }
+                    count.1 += 1;
+                    if lo <= hi {
+                        count.0 += 1;
+                        line.push('#');
+                    } else {
+                        line.push('.');
+                    }
+                }
+                println!("    {w:5.2} |{line}|");
+            }
+            println!("    admissible: {} of {} closed states", count.0, count.1);
+        }
     }
 }
 
@@ -1425,6 +1544,133 @@ fn print_solution_violations(
     ) {
         Ok(nlp) => print_violations(&nlp, count),
         Err(e) => println!("    (no transcription: {e})"),
+    }
+}
+
+/// `SOFT_ENDS=stance|swing`: one single support alone whose swinging
+/// contact rests on the floor at both ends (left at rest after a double
+/// support, set down at rest into the next), as in the four-phase cycle:
+/// the stance's crutch tips from (−L2, 0) to (L1, 0), or the swing's feet
+/// from (0, 0) to (L1 + L2, 0); L1, L2 free within their bounds, the rest
+/// of both end states free; minimise ∫τ²/(L1 + L2). Started from the
+/// two-phase optimum's phase.
+fn soft_ends(
+    model: &Arc<CrutchModel>,
+    cfg: &RunConfig,
+    settings: &SolveSettings,
+    two: &crutch_model::gait::GaitResult,
+    swing: bool,
+    n: usize,
+) {
+    use crutch_model::model::Phase;
+    use ocp_core::{Endpoint, Event};
+    let (phase, contact, k) = if swing {
+        (Phase::SwingOnCrutches, Contact::Foot, 1)
+    } else {
+        (Phase::StanceOnFeet, Contact::Tip, 0)
+    };
+    let b = &cfg.gait.bounds;
+    let Some((mut pb, layout, idx)) = single_support_problem(model, b, phase, b.l1_m, b.l2_m, n)
+    else {
+        println!("no problem");
+        return;
+    };
+    // floor x of the swinging contact = a·L1 + c·L2 at the start, end
+    let ((a0, c0), (a1, c1)) = if swing {
+        ((0.0, 0.0), (1.0, 1.0))
+    } else {
+        ((0.0, -1.0), (1.0, 0.0))
+    };
+    for (name, ep, a, c) in [
+        ("start at rest on the floor", Endpoint::start(idx), a0, c0),
+        ("end at rest on the floor", Endpoint::end(idx), a1, c1),
+    ] {
+        pb.add_event(Event::equality(
+            name,
+            vec![ep],
+            PointAtRest {
+                model: model.clone(),
+                layout: layout.clone(),
+                contact,
+                a,
+                c,
+            },
+        ));
+    }
+    let guess = ocp_core::ProblemGuess {
+        phases: vec![solved_phase_guess(&two.solution, k)],
+        parameters: Some(vec![
+            two.metrics.step_lengths_m[0],
+            two.metrics.step_lengths_m[1],
+            two.solution.phases[k].duration,
+        ]),
+        event_variables: vec![None; pb.events().len()],
+    };
+    let so = ocp_core::SolveOptions {
+        transcription: settings.transcription,
+        nlp: settings.nlp.clone(),
+    };
+    match pb.solve(&ocp_core::Guess::Given(guess), &so) {
+        Ok(sol) => {
+            let ph = &sol.phases[0];
+            println!(
+                "{phase:?} with both ends at rest on the floor: {:?}, ∫τ² = {:.1} N² m² s, T = {:.3} s, L = ({:.3}, {:.3}) m, iterations {}",
+                sol.status,
+                ph.integrals[0],
+                ph.duration,
+                sol.parameters[0],
+                sol.parameters[1],
+                sol.iterations
+            );
+            for (i, tag) in [(0, "start"), (ph.tau.len() - 1, "end")] {
+                let mut p = sol.parameters.clone();
+                p.truncate(3);
+                let (q, v) = layout.q_v(model, &ph.states[i], &p);
+                println!(
+                    "    {tag}: (σ, φ, θ) = ({:.1}, {:.1}, {:.1})°, rates ({:.0}, {:.0}, {:.0})°/s, assembly side {:.3} m",
+                    q[2].to_degrees(),
+                    q[3].to_degrees(),
+                    q[4].to_degrees(),
+                    v[2].to_degrees(),
+                    v[3].to_degrees(),
+                    v[4].to_degrees(),
+                    model.assembly_side(&q)
+                );
+            }
+            if !sol.status.is_success() {
+                print_solution_violations(&pb, settings, &sol, 10);
+            }
+        }
+        Err(e) => println!("solve error: {e}"),
+    }
+}
+
+/// A contact point at rest on the floor at `x = a·L1 + c·L2` (4 outputs:
+/// x − X, y, ẋ, ẏ) at the event's single endpoint.
+struct PointAtRest {
+    model: Arc<CrutchModel>,
+    layout: crutch_model::styles::parts::Layout,
+    contact: Contact,
+    a: f64,
+    c: f64,
+}
+
+impl ocp_core::BoundaryFunction for PointAtRest {
+    fn num_outputs(&self) -> usize {
+        4
+    }
+    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        a: &ocp_core::BoundaryArgs<'_, D>,
+        out: &mut [D],
+    ) {
+        let (q, v) = self.layout.q_v(&self.model, a.endpoints[0].x, a.p);
+        let r = self.model.contact_point(self.contact, &q);
+        let w = self.model.contact_velocity(self.contact, &q, &v);
+        out[0] = r[0] - (a.p[0] * self.a + a.p[1] * self.c);
+        out[1] = r[1];
+        out[2] = w[0];
+        out[3] = w[1];
     }
 }
 

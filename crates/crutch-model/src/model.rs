@@ -75,6 +75,11 @@ impl Phase {
 }
 
 /// The crutch-gait model: parameters, derived values, passive hip, and the
+/// `h²` [m²] below which [`CrutchModel::four_bar_pose`] continues the
+/// shoulder's distance `h` from the hip → tip line by the tangent of `√h²`
+/// (0.5 cm²).
+pub const FOUR_BAR_H2_JOIN: f64 = 0.5e-4;
+
 /// equations of motion built with `autodiff_dyn::planar`.
 #[derive(Clone, Debug)]
 pub struct CrutchModel {
@@ -401,7 +406,11 @@ impl CrutchModel {
     ///
     /// Returns `(q, h²)`, with `h` [m] the distance of the shoulder from the
     /// hip → tip line: `h² > 0` for a regular pose; `h² < 0` means the
-    /// four-bar cannot close at this θ, and then `q` is NaN.
+    /// four-bar cannot close at this θ. Below `h² = FOUR_BAR_H2_JOIN`
+    /// (0.5 cm², under the phase's closure-margin bound of 1 cm²) `h` is
+    /// continued by the tangent of `√h²`, so `q` stays finite there, but
+    /// it is then not a closed pose (the crutch points at the tip without
+    /// reaching it).
     pub fn four_bar_pose<D: DualNum<Primitive = f64> + Copy>(
         &self,
         theta: D,
@@ -416,7 +425,16 @@ impl CrutchModel {
         let dd = dd2.sqrt();
         let a = (dd2 + d.l2s * d.l2s - d.l1 * d.l1) / (dd * 2.0);
         let h2 = -(a * a) + d.l2s * d.l2s;
-        let h = h2.sqrt();
+        // h = √h², continued below h² = FOUR_BAR_H2_JOIN by its tangent so
+        // that the pose stays finite (and C¹) where the four-bar cannot
+        // close: an interior-point method's trial steps may go there
+        // (the closure-margin constraint brings them back), and a NaN
+        // would cut its line search to nothing
+        let h = if h2.re() >= FOUR_BAR_H2_JOIN {
+            h2.sqrt()
+        } else {
+            (h2 + FOUR_BAR_H2_JOIN) / (2.0 * FOUR_BAR_H2_JOIN.sqrt())
+        };
         let u = [dv[0] / dd, dv[1] / dd];
         let sh = [
             hip[0] + u[0] * a - u[1] * h * mode,

@@ -452,3 +452,60 @@ fn anchored_state_matches_the_separate_kinematics() {
         );
     }
 }
+
+/// Where the four-bar cannot close (h² < 0) the pose stays finite, and
+/// across the join of its continuation (h² = FOUR_BAR_H2_JOIN) it is
+/// continuous with a continuous derivative, so an interior-point trial
+/// step past the closure margin gets numbers, not NaN.
+#[test]
+fn four_bar_pose_is_finite_and_c1_past_the_closure_limit() {
+    use crutch_model::model::FOUR_BAR_H2_JOIN;
+    use num_dual::Dual64;
+    let md = CrutchModel::new(&CrutchParameters::default()).unwrap();
+    let (l1, l2) = (0.465, 0.2);
+    let (foot, tip) = ([l1 + l2, 0.0], [l1, 0.0]);
+    let h2 = |th: f64| md.four_bar_pose(th, foot, tip, 1.0).1;
+    // DS2 closes for small θ and stops closing as the hip passes over the
+    // tips (θ ≈ 12.5° here): bisect for the join
+    let (mut a, mut b) = (0.0f64, 30f64.to_radians());
+    assert!(h2(a) > FOUR_BAR_H2_JOIN && h2(b) < 0.0);
+    for _ in 0..200 {
+        let c = 0.5 * (a + b);
+        if h2(c) > FOUR_BAR_H2_JOIN {
+            a = c
+        } else {
+            b = c
+        }
+    }
+    let join = 0.5 * (a + b);
+    let d = 1e-7;
+    let pose_d = |th: f64| {
+        let (q, _) = md.four_bar_pose(
+            Dual64::from(th).derivative(),
+            [Dual64::from(foot[0]), Dual64::from(0.0)],
+            [Dual64::from(tip[0]), Dual64::from(0.0)],
+            1.0,
+        );
+        q
+    };
+    let (below, above) = (pose_d(join - d), pose_d(join + d));
+    for i in 0..5 {
+        assert!(
+            (below[i].re - above[i].re).abs() < 1e-5,
+            "q[{i}] jumps at the join"
+        );
+        let (s0, s1) = (below[i].eps, above[i].eps);
+        assert!(
+            (s0 - s1).abs() < 1e-3 * (1.0 + s0.abs()),
+            "dq[{i}]/dθ jumps at the join: {s0} vs {s1}"
+        );
+    }
+    // far past the limit: finite, and flagged by h² < 0
+    for deg in [15.0, 20.0, 30.0] {
+        let (q, h2v) = md.four_bar_pose(f64::to_radians(deg), foot, tip, 1.0);
+        assert!(h2v < 0.0);
+        assert!(q.iter().all(|v| v.is_finite()), "θ = {deg}°: {q:?}");
+        let v = md.four_bar_velocity(&q, 1.0);
+        assert!(v.iter().all(|x| x.is_finite()), "θ = {deg}°: {v:?}");
+    }
+}
