@@ -74,6 +74,18 @@ Starts (--start, comma list):
   relax-cyc  continuation from `two-phase`: LO2 (cycle-closure) continuity rows
              within +-delta, delta = 1 -> ... -> 0 (rad, rad/s).
   relax-both both tolerances relaxed together and tightened together.
+  gap-td-cold / gap-td-two-phase
+             first the minimal-touchdown-gap problem (the touchdown-at-rest rows
+             |C_new qd-| <= delta with delta >= 0 a variable, minimise delta +
+             1e-4 scaled J; everything else exact) from `cold` / `two-phase`,
+             then the exact problem from its solution.
+  from-moment-step (force-free only)
+             gap-td-cold solved with the moment-step lift-off, then a
+             continuation that bounds the opening contact's end force,
+             |lambda_open(T)| <= s, s = 150 -> 0 N, then the force-free problem.
+Every exact success is refined (--refine, default 20x5, 40x10, 80x20),
+warm-started from the interpolated coarser solution, and post-checked
+(work-energy balance, fine clearance, released points' accelerations).
 
 Usage: benches/.venv/bin/python benches/casadi_four_phase.py [--n 10] [--nd 5]
          [--lift force-free,moment-step] [--modes ff,fe] [--start two-phase,cold,...]
@@ -191,21 +203,36 @@ SSQVA = ss_qva()
 # ---------------------------------------------------------------------------
 class FourPhaseOCP:
     def __init__(self, N=10, Nd=5, lift="force-free", modes=(1.0, 1.0), td_tol=0.0, cyc_tol=0.0,
-                 lo1_tol=0.0, cost_scale=1e-4):
+                 lo1_tol=0.0, cost_scale=1e-4, drop=(), gap=(), lam_end_max=None):
+        """gap: names among "td", "cyc", "lo1": those rows get |r| <= delta with
+        delta >= 0 a variable and the objective delta + 1e-4 * scaled J (the
+        minimal gap problem, a diagnostic)."""
         self.N, self.Nd, self.lift, self.modes = N, Nd, lift, modes
+        self.drop = tuple(drop)
         self.Ks = [2 * N + 1, 2 * Nd + 1, 2 * N + 1, 2 * Nd + 1]
         self.nzs = [NZS, NZD, NZS, NZD]
         sizes = [self.nzs[i] * self.Ks[i] for i in range(4)]
         self.offs = np.concatenate([[0], np.cumsum(sizes)]).astype(int)
-        nw = int(self.offs[-1]) + NG
+        self.gap = tuple(gap)
+        nw = int(self.offs[-1]) + NG + (1 if self.gap else 0)
         w = ca.SX.sym("w", nw)
         Z = [ca.reshape(w[self.offs[i]:self.offs[i + 1]], self.nzs[i], self.Ks[i]) for i in range(4)]
-        G = w[self.offs[-1]:]
+        G = w[self.offs[-1]:self.offs[-1] + NG]
+        delta = w[-1] if self.gap else None
         T = [G[i] for i in IT]
         L1, L2 = G[IL1], G[IL2]
         g, lbg, ubg, blocks = [], [], [], []
 
+        def add_tol(name, expr, tol, key):
+            if key in self.gap:
+                add(name + " (gap -)", expr - delta, -INF, 0.0)
+                add(name + " (gap +)", expr + delta, 0.0, INF)
+            else:
+                add(name, expr, -tol, tol)
+
         def add(name, expr, lb, ub):
+            if any(name.startswith(d) for d in drop):
+                return
             expr = ca.vec(expr)
             n = expr.numel()
             if n == 0:
@@ -269,12 +296,12 @@ class FourPhaseOCP:
         q1e, v1e, _ = SSQVA[1](Z[0][:, K1 - 1], L1)
         add("E1 tip position", cc.r_tip(q1e) - ca.vertcat(L1, 0), 0.0, 0.0)
         add("E1 theta, thetad", ca.vertcat(Z[1][0, 0] - q1e[4], Z[1][1, 0] - v1e[4]), 0.0, 0.0)
-        add("E1 tip at rest", ca.mtimes(cc.full_C(cc.C_tip_ang(q1e)), v1e), -td_tol, td_tol)
+        add_tol("E1 tip at rest", ca.mtimes(cc.full_C(cc.C_tip_ang(q1e)), v1e), td_tol, "td")
         add("E1 assembly mode", modes[0] * assembly_side(q1e), 0.0, INF)
         # ---- LO1: end ph2 -> start ph3, feet lift off
         q2e, v2e, _, _ = self.dsf[2][1](Z[1][:, K2 - 1], L1, L2)
         q3s, v3s, a3s = SSQVA[3](Z[2][:, 0], L1)
-        add("LO1 continuity", ca.vertcat(q3s[2:5] - q2e[2:5], v3s[2:5] - v2e[2:5]), -lo1_tol, lo1_tol)
+        add_tol("LO1 continuity", ca.vertcat(q3s[2:5] - q2e[2:5], v3s[2:5] - v2e[2:5]), lo1_tol, "lo1")
         if not force_free:
             yddF = (cc.Cdot_foot_v(q3s, v3s) + ca.mtimes(cc.full_C(cc.C_foot_ang(q3s)), a3s))[1]
             add("LO1 foot accelerates up", yddF, 0.0, INF)
@@ -282,12 +309,12 @@ class FourPhaseOCP:
         q3e, v3e, _ = SSQVA[3](Z[2][:, K3 - 1], L1)
         add("E2 foot position", cc.r_foot(q3e) - ca.vertcat(L1 + L2, 0), 0.0, 0.0)
         add("E2 theta, thetad", ca.vertcat(Z[3][0, 0] - q3e[4], Z[3][1, 0] - v3e[4]), 0.0, 0.0)
-        add("E2 foot at rest", ca.mtimes(cc.full_C(cc.C_foot_ang(q3e)), v3e), -td_tol, td_tol)
+        add_tol("E2 foot at rest", ca.mtimes(cc.full_C(cc.C_foot_ang(q3e)), v3e), td_tol, "td")
         add("E2 assembly mode", modes[1] * assembly_side(q3e), 0.0, INF)
         # ---- LO2: end ph4 -> start ph1 (next cycle), crutches lift off
         q4e, v4e, _, _ = self.dsf[4][1](Z[3][:, K4 - 1], L1, L2)
         q1s, v1s, a1s = SSQVA[1](Z[0][:, 0], L1)
-        add("LO2 continuity (cycle)", ca.vertcat(q1s[2:5] - q4e[2:5], v1s[2:5] - v4e[2:5]), -cyc_tol, cyc_tol)
+        add_tol("LO2 continuity (cycle)", ca.vertcat(q1s[2:5] - q4e[2:5], v1s[2:5] - v4e[2:5]), cyc_tol, "cyc")
         if not force_free:
             yddT = (cc.Cdot_tip_v(q1s, v1s) + ca.mtimes(cc.full_C(cc.C_tip_ang(q1s)), a1s))[1]
             add("LO2 tip accelerates up", yddT, 0.0, INF)
@@ -308,29 +335,45 @@ class FourPhaseOCP:
             else:
                 lo = np.tile(dl, (self.Ks[i], 1))
                 hi = np.tile(du, (self.Ks[i], 1))
+                cols = [3, 4] if i == 1 else [5, 6]   # ph2: feet open; ph4: tips open
                 if force_free:
-                    cols = [3, 4] if i == 1 else [5, 6]   # ph2: feet open; ph4: tips open
                     lo[-1, cols] = 0.0
                     hi[-1, cols] = 0.0
+                elif lam_end_max is not None:
+                    # continuation aid of the moment-step statement toward the
+                    # force-free one: |lambda_open| <= lam_end_max at the DS end
+                    lo[-1, cols] = [-lam_end_max, 0.0]
+                    hi[-1, cols] = [lam_end_max, lam_end_max]
                 lbx += lo.ravel().tolist()
                 ubx += hi.ravel().tolist()
         lbx += [0.15, 0.02, 0.15, 0.02, 0.2, 0.2]
         ubx += [2.0, 1.0, 2.0, 1.0, 1.6, 1.6]
+        if self.gap:
+            lbx += [0.0]
+            ubx += [INF]
         self.lbx, self.ubx = np.array(lbx, float), np.array(ubx, float)
         self.cost_scale = cost_scale
         self.Jfun = ca.Function("J", [w], [J])
         self.gfun = ca.Function("g", [w], [self.g])
-        self.nlp = {"x": w, "f": J * cost_scale, "g": self.g}
+        f = J * cost_scale
+        if self.gap:
+            f = delta + 1e-4 * f
+        self.nlp = {"x": w, "f": f, "g": self.g}
 
     # -- packing ---------------------------------------------------------
     def unpack(self, wv):
         wv = np.asarray(wv, float).ravel()
         Zs = [wv[self.offs[i]:self.offs[i + 1]].reshape(self.Ks[i], self.nzs[i]).T for i in range(4)]
-        return Zs, wv[self.offs[-1]:].copy()
+        return Zs, wv[self.offs[-1]:self.offs[-1] + NG].copy()
 
-    @staticmethod
-    def pack(Zs, G):
-        return np.concatenate([Z.T.ravel() for Z in Zs] + [np.asarray(G, float)])
+    def gap_value(self, wv):
+        return float(np.asarray(wv).ravel()[-1]) if self.gap else 0.0
+
+    def pack(self, Zs, G, delta=5.0):
+        parts = [Z.T.ravel() for Z in Zs] + [np.asarray(G, float)[:NG]]
+        if self.gap:
+            parts.append([delta])
+        return np.concatenate(parts)
 
     def violation(self, wv):
         """Max violation of constraints and bounds, and the worst block."""
@@ -470,7 +513,8 @@ def guess_cold(ocp, L1=1.0, L2=1.0, T1=1.0, T3=1.0, Td=0.05):
 
 def reinterp(ocp_from, w_from, ocp_to):
     Zs, G = ocp_from.unpack(w_from)
-    return ocp_to.pack([interp_phase(Zs[i], ocp_to.Ks[i]) for i in range(4)], G)
+    return ocp_to.pack([interp_phase(Zs[i], ocp_to.Ks[i]) for i in range(4)], G,
+                       max(ocp_from.gap_value(w_from), 1e-3))
 
 
 # ---------------------------------------------------------------------------
@@ -505,6 +549,7 @@ def record(ocp, wv, st, wall, **info):
         "J": float(ocp.Jfun(ca.DM(wv))),
         "T": [float(G[i]) for i in IT], "L1": float(G[IL1]), "L2": float(G[IL2]),
         "max_violation": viol, "worst_block": worst,
+        "gap_rows": list(ocp.gap), "gap_delta": ocp.gap_value(wv),
         "violation_by_block": {k: v for k, v in per.items() if v > 1e-9},
         "final_inf_pr": float(it["inf_pr"][-1]) if it.get("inf_pr") else None,
         "final_inf_du": float(it["inf_du"][-1]) if it.get("inf_du") else None,
@@ -532,6 +577,88 @@ def record(ocp, wv, st, wall, **info):
         diag[f"ph{ph}_peak_tau"] = float(np.abs(Zs[ph - 1][11]).max())
     rec["diagnostics"] = diag
     return rec
+
+
+def energy_fun():
+    q, v = ca.SX.sym("q", 5), ca.SX.sym("v", 5)
+    phiH = q[4] - q[3]
+    u = phiH / DEG
+    F = -ca.exp(1.4655 - 0.0750 * u) / 0.0750 - ca.exp(1.3403 + 0.0305 * u) / 0.0305 + 8.072 * u
+    F0 = -math.exp(1.4655) / 0.0750 - math.exp(1.3403) / 0.0305
+    Vh = -P["n_hip"] * DEG * (F - F0)
+    return ca.Function("E", [q, v], [cc.kinetic(q, v) + cc.potential_g(q) + Vh])
+
+
+EFUN = energy_fun()
+
+
+def post_checks(ocp, wv):
+    """Work-energy balance (no impacts: the net shoulder work over the cycle
+    must vanish, and within each phase it equals the change of T + V_g + V_hip),
+    clearance of the swinging contact on a fine cubic-Hermite resampling of the
+    angles, the opening contacts' end forces and the released points' vertical
+    accelerations."""
+    Zs, G = ocp.unpack(wv)
+    out = {"phase_work_j": [], "phase_energy_change_j": [], "phase_abs_work_j": []}
+    for i in range(4):
+        ph, K, Z = i + 1, ocp.Ks[i], Zs[i]
+        n = (K - 1) // 2
+        h = G[IT[i]] / n
+        itau = 11 if ph in (1, 3) else 7
+        pw, E = [], []
+        for j in range(K):
+            q, v, _, _ = ocp.point_qv(ph, Z[:, j], G)
+            pw.append(Z[itau, j] * (v[2] - v[3]))
+            E.append(float(EFUN(q, v)))
+        pw = np.array(pw)
+        simpson = lambda f: float(h / 6 * np.sum(f[0:K - 1:2] + 4 * f[1:K:2] + f[2:K:2]))
+        out["phase_work_j"].append(simpson(pw))
+        out["phase_abs_work_j"].append(simpson(np.abs(pw)))
+        out["phase_energy_change_j"].append(E[-1] - E[0])
+    W = sum(out["phase_work_j"])
+    out["cycle_shoulder_work_j"] = W
+    out["cycle_abs_shoulder_work_j"] = sum(out["phase_abs_work_j"])
+    out["work_energy_residual_rel"] = float(abs(W) / max(out["cycle_abs_shoulder_work_j"], 1e-12))
+    out["phase_work_minus_energy_change_j"] = [a - b for a, b in zip(out["phase_work_j"],
+                                                                     out["phase_energy_change_j"])]
+    clear = []
+    for ph in (1, 3):
+        Z = Zs[ph - 1]
+        n = (ocp.Ks[ph - 1] - 1) // 2
+        h = G[IT[ph - 1]] / n
+        vals = []
+        for k in range(n):
+            x0, x1 = Z[0:3, 2 * k], Z[0:3, 2 * k + 2]
+            d0, d1 = Z[3:6, 2 * k] * h, Z[3:6, 2 * k + 2] * h
+            for t in np.linspace(0, 1, 21):
+                if (k == 0 and t == 0) or (k == n - 1 and t == 1):
+                    continue
+                h00, h10 = 2 * t ** 3 - 3 * t ** 2 + 1, t ** 3 - 2 * t ** 2 + t
+                h01, h11 = -2 * t ** 3 + 3 * t ** 2, t ** 3 - t ** 2
+                z = np.zeros(NZS)
+                z[0:3] = h00 * x0 + h10 * d0 + h01 * x1 + h11 * d1
+                q, _, _ = SSQVA[ph](ca.DM(z), G[IL1])
+                q = np.array(q).ravel()
+                vals.append(float(cc.r_tip(ca.DM(q))[1] if ph == 1 else cc.r_foot(ca.DM(q))[1]))
+        clear.append(min(vals))
+    out["min_clearance_fine_m"] = clear
+    # released points: vertical acceleration at the start of the next single support
+    for name, ph, which in (("feet after LO1", 3, "F"), ("tips after LO2", 1, "T")):
+        q, v, a, _ = ocp.point_qv(ph, Zs[ph - 1][:, 0], G)
+        qd, vd, ad = ca.DM(q), ca.DM(v), ca.DM(a)
+        if which == "F":
+            acc = cc.Cdot_foot_v(qd, vd) + ca.mtimes(cc.full_C(cc.C_foot_ang(qd)), ad)
+        else:
+            acc = cc.Cdot_tip_v(qd, vd) + ca.mtimes(cc.full_C(cc.C_tip_ang(qd)), ad)
+        out[f"vertical_acceleration_{which}_{'LO1' if ph == 3 else 'LO2'}_m_s2"] = float(acc[1])
+    out["lambda_open_end_ph2_F"] = Zs[1][3:5, -1].tolist()
+    out["lambda_open_end_ph4_T"] = Zs[3][5:7, -1].tolist()
+    out["tau_jump_LO1"] = float(Zs[2][11, 0] - Zs[1][7, -1])
+    out["tau_jump_LO2"] = float(Zs[0][11, 0] - Zs[3][7, -1])
+    out["tau_jump_E1"] = float(Zs[1][7, 0] - Zs[0][11, -1])
+    out["tau_jump_E2"] = float(Zs[3][7, 0] - Zs[2][11, -1])
+    out["speed_m_per_s"] = float((G[IL1] + G[IL2]) / sum(G[i] for i in IT))
+    return out
 
 
 def solution_json(ocp, wv, path, meta):
@@ -584,7 +711,7 @@ BOTH_PATH = list(zip([2.0, 1.0, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01, 0.0],
                      [1.0, 0.5, 0.3, 0.2, 0.1, 0.05, 0.02, 0.01, 0.0]))
 
 
-def run_start(start, N, Nd, lift, modes, two, max_iter, res_dir, save):
+def run_start(start, N, Nd, lift, modes, two, max_iter, res_dir, save, refine=()):
     runs = []
     tag = f"{start}_{lift}_{''.join('f' if m > 0 else 'e' for m in modes)}_N{N}x{Nd}"
     base = FourPhaseOCP(N, Nd, lift, modes)
@@ -597,7 +724,46 @@ def run_start(start, N, Nd, lift, modes, two, max_iter, res_dir, save):
         runs.append(rec)
         return rec
 
-    if start in ("two-phase", "cold", "cold-short"):
+    ok_status = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    if start == "from-moment-step" and lift != "force-free":
+        return runs            # the same as gap-td-cold for the moment-step statement
+    if start in ("gap-td-cold", "gap-td-two-phase", "from-moment-step"):
+        # stage 1: the minimal touchdown-speed gap problem (|C_new qd-| <= delta,
+        # delta a variable, minimised); stage 2: the exact problem from it
+        glift = "moment-step" if start == "from-moment-step" else lift
+        og = FourPhaseOCP(N, Nd, glift, modes, gap=("td",))
+        w0 = guess_two_phase(og, two) if start == "gap-td-two-phase" else guess_cold(og)
+        wv, st, wall = solve(og, w0, max_iter)
+        rec = finish(og, wv, st, wall, f"min touchdown gap ({glift})")
+        print(f"     minimal touchdown speed gap delta = {rec['gap_delta']:.3e} m/s")
+        Zs, G = og.unpack(wv)
+        oe = FourPhaseOCP(N, Nd, glift, modes)
+        w1 = oe.pack(Zs, G)
+        wv, st, wall = solve(oe, w1, max_iter)
+        rec = finish(oe, wv, st, wall, f"exact ({glift}) from the gap solution")
+        final = (oe, wv, rec)
+        if start == "from-moment-step" and lift == "force-free":
+            if rec["status"] not in ok_status:
+                final = (oe, wv, rec)
+            else:
+                # continuation: bound the opening contact's force at the DS end
+                w = wv
+                for smax in (150.0, 120.0, 100.0, 80.0, 60.0, 40.0, 20.0, 10.0, 5.0, 2.0, 1.0, 0.0):
+                    oc = FourPhaseOCP(N, Nd, "moment-step", modes, lam_end_max=smax)
+                    wv, st, wall = solve(oc, w, max_iter, warm=True)
+                    if st["return_status"] not in ok_status:
+                        wv, st, wall = solve(oc, w, max_iter)
+                    rec = finish(oc, wv, st, wall, f"moment-step |lambda_open,end| <= {smax:g} N",
+                                 {"lambda_end_max": smax})
+                    if st["return_status"] not in ok_status:
+                        break
+                    w = wv
+                wv, st, wall = solve(base, w, max_iter, warm=True)
+                if st["return_status"] not in ok_status:
+                    wv, st, wall = solve(base, w, max_iter)
+                rec = finish(base, wv, st, wall, "force-free from the last continuation point")
+                final = (base, wv, rec)
+    elif start in ("two-phase", "cold", "cold-short"):
         if start == "two-phase":
             w0 = guess_two_phase(base, two)
         elif start == "cold":
@@ -640,13 +806,34 @@ def run_start(start, N, Nd, lift, modes, two, max_iter, res_dir, save):
         if final is None:
             final = (ocp, wv, rec)
     ocp, wv, rec = final
-    exact = rec.get("touchdown_tol", 0.0) == 0.0 and rec.get("cycle_tol", 0.0) == 0.0
-    if save and rec["success"] and exact:
-        path = os.path.join(res_dir, f"casadi_four_phase_solution_{tag}.json")
-        solution_json(ocp, wv, path, {"start": start, "lift": lift, "modes": rec["modes"], "N": N, "Nd": Nd,
-                                      "status": rec["status"], "max_violation": rec["max_violation"]})
+
+    def save_solution(ocp, wv, rec, suffix):
+        rec["post_checks"] = post_checks(ocp, wv)
+        if not save:
+            return
+        path = os.path.join(res_dir, f"casadi_four_phase_solution_{tag}{suffix}.json")
+        solution_json(ocp, wv, path, {"start": start, "lift": ocp.lift, "modes": rec["modes"], "N": ocp.N,
+                                      "Nd": ocp.Nd, "status": rec["status"], "J": rec["J"],
+                                      "max_violation": rec["max_violation"], "post_checks": rec["post_checks"]})
         rec["solution_file"] = os.path.relpath(path, os.path.dirname(res_dir))
         print("   wrote", path)
+
+    exact = (rec.get("touchdown_tol", 0.0) == 0.0 and rec.get("cycle_tol", 0.0) == 0.0
+             and "lambda_end_max" not in rec and not ocp.gap and ocp.lift == lift)
+    if rec["status"] in ok_status and exact:
+        save_solution(ocp, wv, rec, "")
+        prev = (ocp, wv)
+        for (Nr, Ndr) in refine:
+            o = FourPhaseOCP(Nr, Ndr, lift, modes)
+            w0 = reinterp(prev[0], prev[1], o)
+            w, st, wall = solve(o, w0, max_iter, warm=True)
+            if st["return_status"] not in ok_status:
+                w, st, wall = solve(o, w0, max_iter)
+            r = finish(o, w, st, wall, f"mesh refinement {Nr}/{Ndr}", {"refined_from": [prev[0].N, prev[0].Nd]})
+            if st["return_status"] not in ok_status:
+                break
+            save_solution(o, w, r, f"_refined_N{Nr}x{Ndr}")
+            prev = (o, w)
     return runs
 
 
@@ -657,13 +844,17 @@ def main():
     ap.add_argument("--nd", type=int, default=5, help="intervals per double support")
     ap.add_argument("--lift", default="force-free,moment-step")
     ap.add_argument("--modes", default="ff,fe", help="assembly modes of (ph2, ph4): f = flexed (+1), e = extended (-1)")
-    ap.add_argument("--start", default="two-phase,cold,cold-short,relax-td,relax-cyc,relax-both")
+    ap.add_argument("--start", default="two-phase,cold,cold-short,relax-td,relax-cyc,relax-both,"
+                                       "gap-td-cold,gap-td-two-phase,from-moment-step")
     ap.add_argument("--max-iter", type=int, default=3000)
+    ap.add_argument("--refine", default="20x5,40x10,80x20",
+                    help="meshes (single x double intervals) to refine every exact success to, warm-started")
     ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "results",
                                                   "casadi_four_phase.json"))
     ap.add_argument("--append", action="store_true", help="append to the existing output file")
     ap.add_argument("--no-write", action="store_true")
     a = ap.parse_args()
+    refine = [tuple(int(v) for v in m.split("x")) for m in a.refine.split(",") if m]
     res_dir = os.path.dirname(a.out)
     os.makedirs(res_dir, exist_ok=True)
     all_runs = []
@@ -689,7 +880,7 @@ def main():
                 modes = tuple(1.0 if c == "f" else -1.0 for c in ms)
                 for start in a.start.split(","):
                     all_runs += run_start(start, N, a.nd, lift, modes, (ocp2, w2), a.max_iter, res_dir,
-                                          not a.no_write)
+                                          not a.no_write, refine)
     if not a.no_write:
         with open(a.out, "w") as fh:
             json.dump({"description": "CasADi + IPOPT check of the four-phase swing-through gait "
@@ -699,11 +890,12 @@ def main():
                        "runs": all_runs}, fh, indent=1)
         print("wrote", a.out)
     print(f"\n{'start':12} {'stage':30} {'lift':11} {'md':2} {'N':>5} {'status':28} {'iter':>5} {'J':>11} "
-          f"{'T1':>6} {'T2':>6} {'T3':>6} {'T4':>6} {'L1':>6} {'L2':>6} {'viol':>8}")
+          f"{'T1':>6} {'T2':>6} {'T3':>6} {'T4':>6} {'L1':>6} {'L2':>6} {'viol':>8} {'gap':>8}")
     for r in all_runs:
         print(f"{r['start']:12} {r['stage']:30} {r['lift']:11} {r['modes']:2} {r['N_single']:2d}/{r['N_double']:<2d} "
               f"{r['status']:28} {r['iterations']:5d} {r['J']:11.3f} "
-              + " ".join(f"{t:6.3f}" for t in r["T"]) + f" {r['L1']:6.3f} {r['L2']:6.3f} {r['max_violation']:8.1e}")
+              + " ".join(f"{t:6.3f}" for t in r["T"]) + f" {r['L1']:6.3f} {r['L2']:6.3f} {r['max_violation']:8.1e} "
+              + (f"{r['gap_delta']:8.1e}" if r.get("gap_rows") else ""))
 
 
 if __name__ == "__main__":

@@ -53,6 +53,13 @@
 //!   support's end angle [deg] and rate);
 //! - `GUESS=L1,L2,T1,T3`: the key-pose guess's step lengths [m] and
 //!   single-support durations [s] (with `COLD=1`);
+//! - `GAPFIRST=1`: the first step starts from the touchdown-gap stage
+//!   (`StyleOptions::minimize_touchdown_gap`) solved from the key-pose guess;
+//! - `CASADI=FILE`: the first step starts from a solution of
+//!   `benches/casadi_four_phase.py` (with `NDS`, N matching its mesh or not);
+//! - `HOMOTOPY=K`: after the steps, close the cycle by a homotopy on the
+//!   last step's closure gap in K steps (`HOM_DS_MAX`, `HOM_SS_MAX`: upper
+//!   duration bounds [s] of that stage);
 //! - `TRAP=1`: trapezoidal transcription;
 //! - `LIFT=step`: lift-offs by a moment step (`gait.lift_off = "moment-step"`);
 //! - `STANCE_FREE_START=1`: the chain's stance has only its end fixed;
@@ -369,6 +376,10 @@ fn main() {
         "| tolerance [m/s] | status | J | T1 | T2 | T3 | T4 [s] | L1 | L2 [m] | peak τ [N m] | iterations |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut last: Option<(
+        crutch_model::gait::GaitResult,
+        crutch_model::styles::StyleOptions,
+    )> = None;
     let mut prev: Option<ocp_core::Solution> = None;
     for (step, (t, closure, tau)) in steps.into_iter().enumerate() {
         let mut o = opts.clone();
@@ -545,6 +556,48 @@ fn main() {
                     p[4] = ph.duration;
                 }
             }
+        } else if prev.is_none() && std::env::var("GAPFIRST").is_ok() {
+            // the touchdown-gap stage from the key-pose guess
+            let mut og = o.clone();
+            og.minimize_touchdown_gap = true;
+            let g1 = FourPhase.build(model.clone(), &og).expect("gap problem");
+            let r1 = solve_gait(g1, &settings).expect("gap solve");
+            let np = r1.solution.parameters.len();
+            println!(
+                "    touchdown-gap stage: {:?}, δ = {:.2e} m/s, J = {:.1}, T = {:.3?} s, L = {:.3?} m, iterations {}",
+                r1.status,
+                r1.solution.parameters[np - 1],
+                r1.metrics.objective,
+                r1.metrics.phase_durations_s,
+                r1.metrics.step_lengths_m,
+                r1.iterations
+            );
+            let mut s1 = r1.solution.clone();
+            s1.parameters.truncate(np - 1);
+            prev = Some(s1);
+        } else if prev.is_none()
+            && let Ok(path) = std::env::var("CASADI")
+        {
+            let text = std::fs::read_to_string(&path).expect("CASADI: a readable file");
+            match crutch_model::styles::four_phase::guess_from_reference_json(&gp, &text) {
+                Ok(g) => gp.guess = g,
+                Err(e) => {
+                    println!("{e}");
+                    return;
+                }
+            }
+            if std::env::var("DIAG").is_ok() {
+                println!("    largest violations of the CasADi point:");
+                let nlp = gp
+                    .problem
+                    .transcribe(
+                        &gp.problem.meshes(),
+                        settings.transcription,
+                        &ocp_core::Guess::Given(gp.guess.clone()),
+                    )
+                    .expect("transcription");
+                print_violations(&nlp, 20);
+            }
         } else if prev.is_none() && std::env::var("COLD").is_err() {
             FourPhase::guess_from_two_phase(
                 &mut gp,
@@ -606,7 +659,123 @@ fn main() {
         if std::env::var("PRINT_ENDS").is_ok() {
             print_phase_ends(&model, &r);
         }
-        prev = Some(r.solution);
+        prev = Some(r.solution.clone());
+        last = Some((r, o));
+    }
+    if let (Ok(k), Some((r, o))) = (std::env::var("HOMOTOPY"), last) {
+        closure_homotopy(
+            &model,
+            &o,
+            &settings,
+            &r,
+            k.parse().expect("HOMOTOPY: steps"),
+        );
+    }
+}
+
+/// `HOMOTOPY=K`: from the last solved step, close the cycle by a homotopy
+/// on its closure gap r₀ (angles and rates, stance start minus DS2 end):
+/// the closure rows are freed and `r = (1 − s) r₀` is imposed instead, with
+/// s going 0 → 1 in K steps, each warm-started from the previous solution
+/// (a failed step is retried with half the increment, down to 1/64 of the
+/// initial one). Prints the s reached.
+fn closure_homotopy(
+    model: &Arc<CrutchModel>,
+    opts: &crutch_model::styles::StyleOptions,
+    settings: &SolveSettings,
+    start: &crutch_model::gait::GaitResult,
+    steps: usize,
+) {
+    use ocp_core::{Endpoint, Event};
+    let r0 = closure_gap(model, start);
+    println!("\n## closure homotopy from gap {r0:.4?}");
+    println!("| s | status | J | T1 | T2 | T3 | T4 [s] | L1 | L2 [m] | iterations |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    let mut prev = start.solution.clone();
+    let (mut s, h0) = (0.0f64, 1.0 / steps as f64);
+    let mut h = h0;
+    let mut o = opts.clone();
+    o.cycle_closure_tolerance = 10.0;
+    if let Ok(t) = std::env::var("HOM_DS_MAX") {
+        o.bounds.double_support_s[1] = t.parse().expect("HOM_DS_MAX [s]");
+    }
+    if let Ok(t) = std::env::var("HOM_SS_MAX") {
+        o.bounds.single_support_s[1] = t.parse().expect("HOM_SS_MAX [s]");
+    }
+    while s < 1.0 - 1e-12 && h >= h0 / 64.0 {
+        let s_try = (s + h).min(1.0);
+        let mut gp = FourPhase
+            .build(model.clone(), &o)
+            .expect("four-phase problem");
+        let target: Vec<f64> = r0.iter().map(|g| g * (1.0 - s_try)).collect();
+        gp.problem.add_event(Event::equality(
+            "closure homotopy",
+            vec![Endpoint::end(3), Endpoint::start(0)],
+            ClosureTarget {
+                model: model.clone(),
+                pre: gp.phases[3].layout.clone(),
+                post: gp.phases[0].layout.clone(),
+                target,
+            },
+        ));
+        let r = solve_gait_from(gp, settings, Some(&prev)).expect("four-phase solve");
+        let d = &r.metrics.phase_durations_s;
+        println!(
+            "| {s_try:.4} | {:?} | {:.1} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {} |",
+            r.status,
+            r.metrics.objective,
+            d[0],
+            d[1],
+            d[2],
+            d[3],
+            r.metrics.step_lengths_m[0],
+            r.metrics.step_lengths_m[1],
+            r.iterations
+        );
+        if r.success() {
+            s = s_try;
+            prev = r.solution.clone();
+            if s >= 1.0 - 1e-12 {
+                println!(
+                    "    closed: checks all {} | W–E {:.2e} | gap {:?}",
+                    r.checks.all_passed,
+                    r.checks.work_energy_residual,
+                    closure_gap(model, &r)
+                );
+                if std::env::var("PRINT_ENDS").is_ok() {
+                    print_phase_ends(model, &r);
+                }
+            }
+        } else {
+            h *= 0.5;
+        }
+    }
+    println!("    homotopy reached s = {s:.4}");
+}
+
+/// `(stance start − DS2 end) − target` for the angles and rates (6 rows).
+struct ClosureTarget {
+    model: Arc<CrutchModel>,
+    pre: crutch_model::styles::parts::Layout,
+    post: crutch_model::styles::parts::Layout,
+    target: Vec<f64>,
+}
+
+impl ocp_core::BoundaryFunction for ClosureTarget {
+    fn num_outputs(&self) -> usize {
+        6
+    }
+    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        a: &ocp_core::BoundaryArgs<'_, D>,
+        out: &mut [D],
+    ) {
+        let (qa, va) = self.pre.q_v(&self.model, a.endpoints[0].x, a.p);
+        let (qb, vb) = self.post.q_v(&self.model, a.endpoints[1].x, a.p);
+        for i in 0..3 {
+            out[i] = qb[2 + i] - qa[2 + i] - self.target[i];
+            out[3 + i] = vb[2 + i] - va[2 + i] - self.target[3 + i];
+        }
     }
 }
 
@@ -1845,6 +2014,7 @@ fn half_cycle(
             shift_stride: false,
             touchdown_speed_tolerance: 0.0,
             continuity_tolerance: 0.0,
+            touchdown_gap: None,
         },
     };
     let (lo, hi) = tr.bounds();

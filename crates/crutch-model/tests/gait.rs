@@ -788,3 +788,74 @@ fn contact_implicit_run_reports_no_double_support() {
     );
     assert!(r.checks.all_passed);
 }
+
+/// The periodic four-phase cycle (moment-step lift-offs, first double
+/// support shoulder-flexed, second extended) that the independent
+/// CasADi + IPOPT implementation `benches/casadi_four_phase.py` found and
+/// refined to 80/20 intervals. The reference point satisfies our
+/// four-phase statement (the two implementations agree), and our solver,
+/// started from it, converges to the same optimum: a real periodic gait
+/// with both double supports, all post-checks passing, at about 13× the
+/// two-phase cost.
+#[test]
+fn four_phase_cycle_of_the_reference_implementation_is_reproduced() {
+    use crutch_model::config::{AssemblyMode, LiftOffKind};
+    use crutch_model::styles::four_phase::guess_from_reference_json;
+    use nlp_ipm::NlpProblem;
+    let _serial = serial();
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../benches/results/casadi_four_phase_solution_gap-td-cold_moment-step_fe_N10x5_refined_N80x20.json"
+    );
+    let text = std::fs::read_to_string(path).expect("reference solution");
+    let reference: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let j_ref = reference["J"].as_f64().unwrap();
+    let opts = StyleOptions {
+        intervals: 80,
+        double_support_intervals: 20,
+        lift_off: LiftOffKind::MomentStep,
+        double_support_modes: [AssemblyMode::ShoulderFlexed, AssemblyMode::ShoulderExtended],
+        ..Default::default()
+    };
+    let mut gp = FourPhase.build(model(), &opts).unwrap();
+    gp.guess = guess_from_reference_json(&gp, &text).unwrap();
+    // the reference point is feasible for our statement
+    let nlp = gp
+        .problem
+        .transcribe(
+            &gp.problem.meshes(),
+            TranscriptionKind::HermiteSimpson,
+            &ocp_core::Guess::Given(gp.guess.clone()),
+        )
+        .unwrap();
+    let (nv, m) = (nlp.num_variables(), nlp.num_constraints());
+    let mut x = vec![0.0; nv];
+    nlp.initial_point(&mut x);
+    let mut g = vec![0.0; m];
+    nlp.constraints(&x, &mut g);
+    let (mut gl, mut gu) = (vec![0.0; m], vec![0.0; m]);
+    nlp.constraint_bounds(&mut gl, &mut gu);
+    let worst = (0..m)
+        .map(|j| (gl[j] - g[j]).max(g[j] - gu[j]).max(0.0))
+        .fold(0.0, f64::max);
+    // (rows in our scaling; IPOPT stopped at 1e-8 in its own)
+    assert!(
+        worst < 1e-5,
+        "reference point violates our rows by {worst:e}"
+    );
+    // and our solver converges from it to the same optimum
+    let mut s = settings(TranscriptionKind::HermiteSimpson, vec![80]);
+    s.nlp.mu_init = 1e-6;
+    let r = solve_gait(gp, &s).unwrap();
+    report("four-phase from the reference", &r);
+    assert!(r.success(), "{:?}", r.status);
+    let j = r.metrics.objective;
+    assert!(
+        (j - j_ref).abs() < 1e-4 * j_ref,
+        "J = {j} vs reference {j_ref}"
+    );
+    assert!(r.checks.all_passed, "{:?}", r.checks);
+    let d = &r.metrics.phase_durations_s;
+    assert!(d[1] > 0.03 && d[3] > 0.3, "double supports {d:?}");
+    assert!(j > 10.0 * 1039.0, "far costlier than the two-phase gait");
+}

@@ -383,6 +383,7 @@ fn strike_into_double_support_keeps_the_assembly_mode() {
                 shift_stride: false,
                 touchdown_speed_tolerance: 0.0,
                 continuity_tolerance: 0.0,
+                touchdown_gap: None,
             },
         };
         let (lo, hi) = tr.bounds();
@@ -477,6 +478,7 @@ fn moment_step_lift_off_row_is_the_released_contact_acceleration() {
             shift_stride: false,
             touchdown_speed_tolerance: 0.0,
             continuity_tolerance: 0.0,
+            touchdown_gap: None,
         },
     };
     let (lo, hi) = tr.bounds();

@@ -60,7 +60,7 @@ use std::sync::Arc;
 
 use ocp_core::{Endpoint, Event, Problem, ProblemGuess};
 
-use super::parts::{FloorPoint, Transition, TransitionKind, TransitionOptions};
+use super::parts::{EffortPerDistance, FloorPoint, Transition, TransitionKind, TransitionOptions};
 use super::two_phase::{add_cost_and_prescriptions, add_step_lengths, guess_steps, impulse_vars};
 use super::{
     EventInfo, GaitProblem, GaitStyle, KeyPoses, PhaseInfo, StyleError, StyleOptions,
@@ -68,6 +68,35 @@ use super::{
 };
 use crate::config::{LiftOffKind, TouchdownKind};
 use crate::model::{Contact, CrutchModel, Phase};
+
+/// Guess of the touchdown gap δ [m/s] in the first stage of the
+/// touchdown-gap start ([`StyleOptions::minimize_touchdown_gap`]).
+pub const TOUCHDOWN_GAP_GUESS: f64 = 5.0;
+
+/// Objective of the touchdown-gap stage: `δ + 1e-4 · base`, with δ the
+/// static parameter `p[param]` [m/s] bounding the soft touchdowns' speed
+/// and `base` the scaled effort per distance (which only picks one of the
+/// cycles with the least δ).
+pub struct TouchdownGapObjective {
+    /// Index of δ in `p`.
+    pub param: usize,
+    /// The gait's objective.
+    pub base: EffortPerDistance,
+}
+
+impl ocp_core::BoundaryFunction for TouchdownGapObjective {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        a: &ocp_core::BoundaryArgs<'_, D>,
+        out: &mut [D],
+    ) {
+        self.base.eval(a, out);
+        out[0] = a.p[self.param] + out[0] * 1e-4;
+    }
+}
 
 /// Four-phase swing-through gait with double support (keep-both impacts).
 #[derive(Clone, Copy, Debug, Default)]
@@ -125,12 +154,21 @@ impl GaitStyle for FourPhase {
         let ctx = super::parts::Ctx {
             model: model.clone(),
         };
+        // the touchdown-gap stage: δ [m/s] is the last parameter
+        let gap = opts.minimize_touchdown_gap.then(|| {
+            pb.add_parameter(
+                ocp_core::Variable::new("touchdown gap δ [m/s]")
+                    .bounds(0.0, 10.0)
+                    .nominal(1.0),
+            )
+        });
         // lift_off: None for the strikes, Some(closes the cycle) for the lift-offs
         let topts = |lift_off: Option<bool>| TransitionOptions {
             impulse_friction: opts.impulse_friction,
             mu: model.params.friction_coefficient,
             shift_stride: lift_off == Some(true),
             touchdown_speed_tolerance: opts.touchdown_speed_tolerance_m_per_s,
+            touchdown_gap: gap,
             continuity_tolerance: match lift_off {
                 Some(true) => opts.cycle_closure_tolerance,
                 Some(false) => opts.feet_lift_off_tolerance,
@@ -237,6 +275,18 @@ impl GaitStyle for FourPhase {
             }
         }
         add_cost_and_prescriptions(&mut pb, opts, 4);
+        if let Some(param) = gap {
+            pb.set_objective(
+                vec![],
+                TouchdownGapObjective {
+                    param,
+                    base: EffortPerDistance {
+                        phases: 4,
+                        scale: opts.cost_scale,
+                    },
+                },
+            );
+        }
 
         let (l1, l2, t1, t3) = guess_steps(opts);
         let t2 = opts.guess_double_support_s.clamp(
@@ -259,8 +309,14 @@ impl GaitStyle for FourPhase {
         event_variables.resize(pb.events().len(), None);
         let guess = ProblemGuess {
             phases: guesses,
-            // L1, L2, then the duration copies of ph1..ph4 (clearance, release windows)
-            parameters: Some(vec![l1, l2, t1, t2, t3, t2]),
+            // L1, L2, then the duration copies of ph1..ph4 (clearance, release
+            // windows), then δ of the touchdown-gap stage
+            parameters: Some(
+                [l1, l2, t1, t2, t3, t2]
+                    .into_iter()
+                    .chain(gap.map(|_| TOUCHDOWN_GAP_GUESS))
+                    .collect(),
+            ),
             event_variables,
         };
         let phases = seq
@@ -505,4 +561,110 @@ pub fn solved_phase_guess(sol: &ocp_core::Solution, k: usize) -> ocp_core::Phase
             values: ph.algebraics.clone(),
         },
     }
+}
+
+/// A guess for the built four-phase problem `gp` from a solution written by
+/// the reference implementation `benches/casadi_four_phase.py` (CasADi +
+/// IPOPT, the same formulation): JSON with `"phases"` (per phase
+/// `"duration_s"` and `"points"`: columns `t_s`, `sigma`, `phi`, `theta`,
+/// their rates `sigmad`, `phid`, `thetad`, `tau`, and the algebraics —
+/// `sigmadd`, `phidd`, `thetadd`, `lambda_x`, `lambda_y` in single support;
+/// `thetadd`, `lambda_Fx`, `lambda_Fy`, `lambda_Tx`, `lambda_Ty` in double
+/// support, put here in the layout's contact order), `"durations_s"` (4),
+/// `"L1"`, `"L2"` [m]. The samples (nodes and midpoints) are interpolated
+/// onto `gp`'s mesh, whatever its size. Errors name the missing key.
+pub fn guess_from_reference_json(gp: &GaitProblem, text: &str) -> Result<ProblemGuess, StyleError> {
+    use ocp_core::{PhaseGuess, Trajectory};
+    let bad = |what: String| StyleError::Guess(format!("reference solution: {what}"));
+    let v: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| bad(format!("not JSON ({e})")))?;
+    let numbers = |x: Option<&serde_json::Value>, key: &str| -> Result<Vec<f64>, StyleError> {
+        x.and_then(|a| a.as_array())
+            .and_then(|a| a.iter().map(|x| x.as_f64()).collect::<Option<Vec<f64>>>())
+            .ok_or_else(|| bad(format!("`{key}`: expected an array of numbers")))
+    };
+    let phases_v = v
+        .get("phases")
+        .and_then(|p| p.as_array())
+        .filter(|p| p.len() == gp.phases.len())
+        .ok_or_else(|| bad(format!("`phases`: expected {} phases", gp.phases.len())))?;
+    let mut phases = Vec::new();
+    for (k, ph) in phases_v.iter().enumerate() {
+        let pts = ph.get("points");
+        let col = |key: &str| {
+            numbers(
+                pts.and_then(|p| p.get(key)),
+                &format!("phases[{k}].points.{key}"),
+            )
+        };
+        let t = col("t_s")?;
+        let t0 = t
+            .first()
+            .copied()
+            .ok_or_else(|| bad(format!("phases[{k}]: no points")))?;
+        let times: Vec<f64> = t.iter().map(|x| x - t0).collect();
+        let layout = &gp.phases[k].layout;
+        let (xk, zk): (Vec<String>, Vec<String>) = if layout.is_four_bar() {
+            let mut z = vec!["thetadd".to_string()];
+            for c in &layout.contacts {
+                let tag = if *c == Contact::Tip { "T" } else { "F" };
+                z.push(format!("lambda_{tag}x"));
+                z.push(format!("lambda_{tag}y"));
+            }
+            (vec!["theta".into(), "thetad".into()], z)
+        } else {
+            (
+                ["sigma", "phi", "theta", "sigmad", "phid", "thetad"]
+                    .map(String::from)
+                    .to_vec(),
+                ["sigmadd", "phidd", "thetadd", "lambda_x", "lambda_y"]
+                    .map(String::from)
+                    .to_vec(),
+            )
+        };
+        let xs = xk.iter().map(|c| col(c)).collect::<Result<Vec<_>, _>>()?;
+        let zs = zk.iter().map(|c| col(c)).collect::<Result<Vec<_>, _>>()?;
+        let tau = col("tau")?;
+        let n = times.len();
+        if xs.iter().chain(&zs).chain([&tau]).any(|c| c.len() != n) {
+            return Err(bad(format!("phases[{k}]: columns of different lengths")));
+        }
+        let rows = |cols: &[Vec<f64>]| -> Vec<Vec<f64>> {
+            (0..n)
+                .map(|i| cols.iter().map(|c| c[i]).collect())
+                .collect()
+        };
+        phases.push(PhaseGuess {
+            initial_time: None,
+            duration: ph.get("duration_s").and_then(|d| d.as_f64()),
+            states: Trajectory::Samples {
+                times: times.clone(),
+                values: rows(&xs),
+            },
+            controls: Trajectory::Samples {
+                times: times.clone(),
+                values: tau.iter().map(|&u| vec![u]).collect(),
+            },
+            algebraics: Trajectory::Samples {
+                times,
+                values: rows(&zs),
+            },
+        });
+    }
+    let d = numbers(v.get("durations_s"), "durations_s")?;
+    if d.len() != 4 {
+        return Err(bad("`durations_s`: expected 4 durations".into()));
+    }
+    let step = |key: &str| {
+        v.get(key)
+            .and_then(|x| x.as_f64())
+            .ok_or_else(|| bad(format!("`{key}`: expected a number")))
+    };
+    let mut p = vec![step("L1")?, step("L2")?];
+    p.extend(d);
+    Ok(ProblemGuess {
+        phases,
+        parameters: Some(p),
+        event_variables: vec![None; gp.problem.events().len()],
+    })
 }

@@ -107,6 +107,14 @@ pub struct StyleOptions {
     /// Four-phase: the same allowance for the feet's lift-off at the end of
     /// the first double support (0: exact); a continuation aid only.
     pub feet_lift_off_tolerance: f64,
+    /// Four-phase: build the first stage of the touchdown-gap start instead
+    /// of the gait problem. The soft touchdowns' speed bound becomes a
+    /// static parameter δ ≥ 0 [m/s] (the last parameter, guess 5 m/s) and
+    /// the objective is `δ + 1e-4 · (scaled J)`: the solver looks for the
+    /// cycle whose touchdowns come closest to rest, with everything else of
+    /// the problem exact. δ = 0 at its solution is a feasible point of the
+    /// gait problem, solved from there ([`crate::gait::solve_default`]).
+    pub minimize_touchdown_gap: bool,
     /// Two-phase style, contact-implicit: if set, the swinging contact of
     /// each single support (crutch tips in stance, feet in swing) may touch
     /// down during the phase and carry a force under complementarity with
@@ -157,6 +165,7 @@ impl Default for StyleOptions {
             double_support_modes: crate::config::DEFAULT_DOUBLE_SUPPORT_MODES,
             cycle_closure_tolerance: 0.0,
             feet_lift_off_tolerance: 0.0,
+            minimize_touchdown_gap: false,
             contact_implicit_epsilon: None,
             impulse_friction: true,
             tau_periodic: false,

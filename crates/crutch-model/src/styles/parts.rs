@@ -737,6 +737,12 @@ pub struct TransitionOptions {
     /// studies: the residual velocity is dropped without an impulse, which
     /// the drift post-check then reports.
     pub touchdown_speed_tolerance: f64,
+    /// Soft strikes: the touchdown speed bound is the static parameter
+    /// `p[k]` (δ ≥ 0 [m/s], `|C_new q̇⁻| ≤ δ` per component, 4 rows)
+    /// instead of the constant `touchdown_speed_tolerance`: the first stage
+    /// of [`crate::styles::FourPhase`]'s touchdown-gap start, which
+    /// minimises δ. `None`: the constant.
+    pub touchdown_gap: Option<usize>,
     /// Velocity-continuous transitions (soft strikes, lift-offs): each
     /// continuity row (angles [rad], rates [rad/s]) may be off by up to this
     /// much (0: exact). A continuation aid only; a solution with a positive
@@ -755,7 +761,8 @@ pub struct TransitionOptions {
 ///    `q̇⁺ − q̇⁻` (5, full), rates (3) or θ̇ (1, four-bar);
 /// 4. impacts: `C_i q̇⁺ = 0` for every post contact not implied by the post
 ///    layout (2 each); soft strike: the touchdown at rest `C_new q̇⁻ = 0`
-///    (2, within ± the tolerance);
+///    (2, within ± the tolerance; with a touchdown-gap parameter δ the 4
+///    rows `C_new q̇⁻ ∓ δ`);
 /// 5. impacts: approach `(C_new q̇⁻)_y ≤ 0` (1);
 /// 6. release: old contact separates `(C_old q̇⁺)_y ≥ 0` (1); lift-off: `λ_old⁻ = 0` (2);
 ///    lift-off by a moment step: the released point accelerates upward,
@@ -870,9 +877,15 @@ impl Transition {
         }
         eq(2 * self.post_velocity_constraints().len(), &mut lo, &mut up);
         if self.is_soft() {
-            let t = self.opts.touchdown_speed_tolerance;
-            lo.extend([-t; 2]);
-            up.extend([t; 2]);
+            if self.opts.touchdown_gap.is_some() {
+                // v − δ ≤ 0, v + δ ≥ 0 per component
+                lo.extend([f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0, 0.0]);
+                up.extend([0.0, 0.0, f64::INFINITY, f64::INFINITY]);
+            } else {
+                let t = self.opts.touchdown_speed_tolerance;
+                lo.extend([-t; 2]);
+                up.extend([t; 2]);
+            }
         }
         match self.kind {
             TransitionKind::StrikeRelease { .. } => {
@@ -919,7 +932,14 @@ impl Transition {
             2 * self.post_velocity_constraints().len(),
         ));
         if self.is_soft() {
-            n.extend([1.0, 1.0]);
+            n.extend(std::iter::repeat_n(
+                1.0,
+                if self.opts.touchdown_gap.is_some() {
+                    4
+                } else {
+                    2
+                },
+            ));
         }
         match self.kind {
             TransitionKind::StrikeRelease { .. } => n.extend([1.0, 1.0]),
@@ -1025,8 +1045,15 @@ impl BoundaryFunction for Transition {
             // touchdown at rest: the new contact's pre velocity (its force
             // may start at any value ≥ 0: τ can change at the event)
             let cv = m.contact_velocity(new, &qm, &vm);
-            put(cv[0], out);
-            put(cv[1], out);
+            if let Some(k) = self.opts.touchdown_gap {
+                put(cv[0] - a.p[k], out);
+                put(cv[1] - a.p[k], out);
+                put(cv[0] + a.p[k], out);
+                put(cv[1] + a.p[k], out);
+            } else {
+                put(cv[0], out);
+                put(cv[1], out);
+            }
         }
         match self.kind {
             TransitionKind::StrikeRelease { new, old } => {

@@ -217,6 +217,7 @@ impl GaitStyle for TwoPhase {
             shift_stride: shift,
             touchdown_speed_tolerance: 0.0,
             continuity_tolerance: 0.0,
+            touchdown_gap: None,
         };
         let e1 = Transition {
             ctx: ctx.clone(),
