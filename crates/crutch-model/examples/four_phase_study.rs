@@ -60,6 +60,7 @@
 //! - `HOMOTOPY=K`: after the steps, close the cycle by a homotopy on the
 //!   last step's closure gap in K steps (`HOM_DS_MAX`, `HOM_SS_MAX`: upper
 //!   duration bounds [s] of that stage);
+//! - `PL=k`: the solver's print level (0);
 //! - `TRAP=1`: trapezoidal transcription;
 //! - `LIFT=step`: lift-offs by a moment step (`gait.lift_off = "moment-step"`);
 //! - `STANCE_FREE_START=1`: the chain's stance has only its end fixed;
@@ -167,7 +168,10 @@ fn main() {
         schedule: vec![n],
         ..SolveSettings::from_config(&cfg)
     };
-    settings.nlp.print_level = 0;
+    settings.nlp.print_level = std::env::var("PL")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
     if std::env::var("TRAP").is_ok() {
         settings.transcription = ocp_core::TranscriptionKind::Trapezoidal;
     }

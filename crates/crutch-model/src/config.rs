@@ -335,6 +335,13 @@ pub struct GaitConfig {
     /// this value; the result reports the double-support time it finds.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact_implicit_epsilon: Option<f64>,
+    /// Four-phase style: start from this solution file of the reference
+    /// implementation `benches/casadi_four_phase.py` (path relative to the
+    /// working directory; read by
+    /// `styles::four_phase::guess_from_reference_json`) instead of the
+    /// two-phase optimum; the first solve then uses `mesh.warm_start_mu_init`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference_guess: Option<String>,
     /// If set, the average speed (L1 + L2)/(T1 + T3) is fixed to this value [m/s].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub prescribed_speed_m_per_s: Option<f64>,
@@ -355,6 +362,7 @@ impl Default for GaitConfig {
             touchdown_speed_tolerance_m_per_s: 0.0,
             double_support_modes: DEFAULT_DOUBLE_SUPPORT_MODES,
             contact_implicit_epsilon: None,
+            reference_guess: None,
             prescribed_speed_m_per_s: None,
             prescribed_stride_m: None,
             bounds: Bounds::default(),
@@ -738,6 +746,12 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "0.000001",
     ),
     opt(
+        "gait.reference_guess",
+        "-",
+        "four-phase: start from this solution file of benches/casadi_four_phase.py (path from the working directory) instead of the two-phase optimum",
+        "\"benches/results/casadi_four_phase_solution_gap-td-cold_moment-step_fe_N10x5_refined_N80x20.json\"",
+    ),
+    opt(
         "gait.prescribed_speed_m_per_s",
         "m/s",
         "fix the average speed (L1+L2)/(T1+T3); omit to predict it",
@@ -1042,6 +1056,15 @@ impl RunConfig {
                 ));
             }
         }
+        if let Some(path) = &g.reference_guess
+            && g.style != StyleKind::FourPhase
+        {
+            return Err(invalid(
+                "gait.reference_guess",
+                path,
+                "used with style \"four-phase\" only",
+            ));
+        }
         if let Some(v) = g.prescribed_speed_m_per_s
             && !(v.is_finite() && v > 0.0)
         {
@@ -1301,8 +1324,14 @@ mod tests {
                 Some(ex) => {
                     assert!(!present, "optional `{}` is present in the default", d.path);
                     // the example must be accepted at that key
-                    let v: f64 = ex.parse().unwrap();
-                    RunConfig::default().with_value(d.path, v).unwrap();
+                    if let Ok(v) = ex.parse::<f64>() {
+                        RunConfig::default().with_value(d.path, v).unwrap();
+                    } else {
+                        // a string key (the four-phase style's reference guess)
+                        let (section, key) = d.path.rsplit_once('.').unwrap();
+                        let text = format!("[{section}]\nstyle = \"four-phase\"\n{key} = {ex}\n");
+                        RunConfig::from_toml_str(&text).unwrap();
+                    }
                 }
             }
         }
@@ -1375,6 +1404,8 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("bent"), "{e}");
+        let e = RunConfig::from_toml_str("[gait]\nreference_guess = \"x.json\"\n").unwrap_err();
+        assert!(e.to_string().contains("gait.reference_guess"), "{e}");
         let e = RunConfig::from_toml_str("[gait]\nlift_off = \"jump\"\n").unwrap_err();
         assert!(e.to_string().contains("jump"), "{e}");
         let c = RunConfig::from_toml_str("[gait]\nlift_off = \"moment-step\"\n").unwrap();

@@ -102,6 +102,9 @@ pub fn style_options_from(cfg: &RunConfig) -> StyleOptions {
         double_support_modes: cfg.gait.double_support_modes,
         contact_implicit_epsilon: cfg.gait.contact_implicit_epsilon,
         intervals: cfg.mesh.schedule().first().copied().unwrap_or(20).max(2),
+        // double supports (four-phase) are short: a quarter of the
+        // single supports' intervals, at least 5
+        double_support_intervals: (cfg.mesh.schedule().first().copied().unwrap_or(20) / 4).max(5),
         bounds: cfg.gait.bounds.clone(),
         prescribed_speed_m_per_s: cfg.gait.prescribed_speed_m_per_s,
         prescribed_stride_m: cfg.gait.prescribed_stride_m,
@@ -494,6 +497,19 @@ pub fn solve_default(
         return solve_contact_implicit(model, &opts, &settings, eps);
     }
     let mut gp = style_for(cfg.gait.style).build(model.clone(), &opts)?;
+    if let (config::StyleKind::FourPhase, Some(path), None) =
+        (cfg.gait.style, &cfg.gait.reference_guess, warm)
+    {
+        // a reference solution is a converged point: start near it
+        let text = std::fs::read_to_string(path).map_err(|e| GaitError::Settings {
+            field: "gait.reference_guess",
+            reason: format!("cannot read {path}: {e}"),
+        })?;
+        gp.guess = crate::styles::four_phase::guess_from_reference_json(&gp, &text)?;
+        let mut s = settings.clone();
+        s.nlp.mu_init = settings.warm_start_mu_init;
+        return solve_gait_from(gp, &s, None);
+    }
     if cfg.gait.style == config::StyleKind::FourPhase && warm.is_none() {
         // start the four-phase problem from the two-phase optimum on the first mesh
         let two = crate::styles::TwoPhase.build(model, &opts)?;

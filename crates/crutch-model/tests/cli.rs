@@ -297,3 +297,26 @@ fn sweep_writes_csv_and_svg_and_records_failures() {
     assert!(dir.join("sweep.json").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The shipped four-phase configuration parses, selects the moment-step
+/// lift-offs and the flexed/extended modes, and names a reference solution
+/// that exists (paths are relative to the workspace root, where
+/// `cargo run` is started).
+#[test]
+fn shipped_four_phase_config_is_valid() {
+    use crutch_model::config::{LiftOffKind, RunConfig, StyleKind};
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let text = std::fs::read_to_string(format!(
+        "{}/configs/four_phase.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let cfg = RunConfig::from_toml_str(&text).unwrap();
+    assert_eq!(cfg.gait.style, StyleKind::FourPhase);
+    assert_eq!(cfg.gait.lift_off, LiftOffKind::MomentStep);
+    let guess = cfg.gait.reference_guess.expect("a reference guess");
+    assert!(
+        std::path::Path::new(root).join(&guess).is_file(),
+        "{guess} is missing"
+    );
+}

@@ -48,11 +48,19 @@
 //!
 //! # Status
 //!
-//! Each double support alone can end in a lift-off, but the whole periodic
-//! cycle has not been solved. It ends `RestorationFailed` from every guess
-//! tried; the crate README has the measurements. The touchdown-speed,
-//! cycle-closure and feet-lift-off tolerances of [`StyleOptions`] are
-//! continuation aids for that search. The contact-implicit two-phase
+//! With the lift-offs by a moment step ([`LiftOffKind::MomentStep`]) and
+//! the second double support shoulder-extended, the periodic cycle exists:
+//! the reference implementation `benches/casadi_four_phase.py` (CasADi +
+//! IPOPT) finds it through a minimal-touchdown-gap first stage
+//! ([`StyleOptions::minimize_touchdown_gap`]), and this style, started from
+//! that solution ([`guess_from_reference_json`],
+//! `gait.reference_guess`), converges to the same optimum, J ≈ 13 390 on
+//! 80/20 intervals, about 13× the two-phase optimum (crate README,
+//! "Four-phase comparison"). Our solver does not yet reach it from the
+//! key-pose or two-phase guesses (`RestorationFailed`). With the spec's
+//! force-free lift-off no periodic cycle was found by either solver. The
+//! touchdown-speed, cycle-closure and feet-lift-off tolerances of
+//! [`StyleOptions`] are continuation aids. The contact-implicit two-phase
 //! statement ([`StyleOptions::contact_implicit_epsilon`]) asks the same
 //! question without imposing the phase sequence.
 
