@@ -954,25 +954,10 @@ fn admissible_maps(m: &CrutchModel, cfg: &RunConfig, l1: f64, l2: f64) {
                         continue;
                     }
                     let v = m.four_bar_velocity(&q, w);
-                    // (θ̈, λ_F, λ_T) as an affine function of τ
+                    // (θ̈, λ_F, λ_T), affine in τ
                     let solve = |tau: f64| -> Option<[f64; 5]> {
-                        let res = |z: &[f64; 5]| {
-                            let acc = m.four_bar_acceleration(&q, &v, z[0]);
-                            m.eom_residual(&q, &v, &acc, tau, &contacts, &z[1..])
-                        };
-                        let r0 = res(&[0.0; 5]);
-                        let mut a = vec![0.0; 25];
-                        for j in 0..5 {
-                            let mut e = [0.0; 5];
-                            e[j] = 1.0;
-                            let r = res(&e);
-                            for i in 0..5 {
-                                a[i * 5 + j] = r[i] - r0[i];
-                            }
-                        }
-                        let mut b: Vec<f64> = r0.iter().map(|x| -x).collect();
-                        crutch_model::linalg::solve_dense(5, &mut a, &mut b)?;
-                        Some([b[0], b[1], b[2], b[3], b[4]])
+                        let (a, l) = m.constrained_accel(&q, &v, tau, &contacts)?;
+                        Some([a[4], l[0], l[1], l[2], l[3]])
                     };
                     let (Some(z0), Some(z1)) = (solve(0.0), solve(1.0)) else {
                         line.push(' ');
@@ -1034,26 +1019,13 @@ fn zero_force_state(
     if h2.is_nan() || h2 <= 1e-4 {
         return None;
     }
-    // λ_open as a function of (θ̇², τ): solve the 5 EOM for (θ̈, λ_F, λ_T)
+    // λ_open as a function of (θ̇², τ): the closed four-bar's forces
     let lam = |w2: f64, tau: f64| -> [f64; 4] {
         let v = m.four_bar_velocity(&q, w2.sqrt());
-        let contacts = [Contact::Foot, Contact::Tip];
-        let res = |z: &[f64; 5]| {
-            let acc = m.four_bar_acceleration(&q, &v, z[0]);
-            m.eom_residual(&q, &v, &acc, tau, &contacts, &z[1..])
-        };
-        let r0 = res(&[0.0; 5]);
-        let mut a = vec![0.0; 25];
-        for j in 0..5 {
-            let mut e = [0.0; 5];
-            e[j] = 1.0;
-            let r = res(&e);
-            for i in 0..5 {
-                a[i * 5 + j] = r[i] - r0[i];
-            }
-        }
-        let mut b: Vec<f64> = r0.iter().map(|x| -x).collect();
-        crutch_model::linalg::solve_dense(5, &mut a, &mut b).expect("regular four-bar");
+        let (a, l) = m
+            .constrained_accel(&q, &v, tau, &[Contact::Foot, Contact::Tip])
+            .expect("regular four-bar");
+        let b = [a[4], l[0], l[1], l[2], l[3]];
         let k = if open == Contact::Foot { 1 } else { 3 };
         [b[k], b[k + 1], b[4 - k], b[5 - k]]
     };
@@ -1180,7 +1152,8 @@ impl ocp_core::BoundaryFunction for FixedStart {
     }
 }
 
-/// Touchdown at rest of `contact` at the floor point `floor` at the phase end.
+/// `contact` at rest on the floor at the point `floor` (minus the stride if
+/// `minus_stride`) at the event's single endpoint (4 rows: x − X, y, ẋ, ẏ).
 struct SoftEnd {
     model: Arc<CrutchModel>,
     layout: crutch_model::styles::parts::Layout,
@@ -1748,25 +1721,31 @@ fn soft_ends(
         println!("no problem");
         return;
     };
-    // floor x of the swinging contact = a·L1 + c·L2 at the start, end
-    let ((a0, c0), (a1, c1)) = if swing {
-        ((0.0, 0.0), (1.0, 1.0))
+    // the swinging contact's floor point at the start and the end
+    // (stance: the tips from L1 − (L1 + L2) = −L2 to L1; swing: the feet
+    // from 0 to L1 + L2)
+    use crutch_model::styles::parts::FloorPoint;
+    let ends = if swing {
+        [(FloorPoint::Origin, false), (FloorPoint::Stride, false)]
     } else {
-        ((0.0, -1.0), (1.0, 0.0))
+        [(FloorPoint::L1, true), (FloorPoint::L1, false)]
     };
-    for (name, ep, a, c) in [
-        ("start at rest on the floor", Endpoint::start(idx), a0, c0),
-        ("end at rest on the floor", Endpoint::end(idx), a1, c1),
-    ] {
+    for ((name, ep), (floor, minus_stride)) in [
+        ("start at rest on the floor", Endpoint::start(idx)),
+        ("end at rest on the floor", Endpoint::end(idx)),
+    ]
+    .into_iter()
+    .zip(ends)
+    {
         pb.add_event(Event::equality(
             name,
             vec![ep],
-            PointAtRest {
+            SoftEnd {
                 model: model.clone(),
                 layout: layout.clone(),
                 contact,
-                a,
-                c,
+                floor,
+                minus_stride,
             },
         ));
     }
@@ -1815,35 +1794,6 @@ fn soft_ends(
             }
         }
         Err(e) => println!("solve error: {e}"),
-    }
-}
-
-/// A contact point at rest on the floor at `x = a·L1 + c·L2` (4 outputs:
-/// x − X, y, ẋ, ẏ) at the event's single endpoint.
-struct PointAtRest {
-    model: Arc<CrutchModel>,
-    layout: crutch_model::styles::parts::Layout,
-    contact: Contact,
-    a: f64,
-    c: f64,
-}
-
-impl ocp_core::BoundaryFunction for PointAtRest {
-    fn num_outputs(&self) -> usize {
-        4
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &ocp_core::BoundaryArgs<'_, D>,
-        out: &mut [D],
-    ) {
-        let (q, v) = self.layout.q_v(&self.model, a.endpoints[0].x, a.p);
-        let r = self.model.contact_point(self.contact, &q);
-        let w = self.model.contact_velocity(self.contact, &q, &v);
-        out[0] = r[0] - (a.p[0] * self.a + a.p[1] * self.c);
-        out[1] = r[1];
-        out[2] = w[0];
-        out[3] = w[1];
     }
 }
 

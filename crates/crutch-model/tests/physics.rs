@@ -351,6 +351,45 @@ fn keep_both_cone_matches_the_impact_map() {
 /// negative for the other closed pose with the same θ (which the θ
 /// continuity row alone would accept), and the mode sign is the sign of
 /// the shoulder flexion σ − φ.
+/// A transition's outputs at the endpoint pair (pre: states, algebraics;
+/// post: states, moment τ⁺, algebraics) with parameters `p`.
+#[allow(clippy::too_many_arguments)]
+fn transition_outputs(
+    tr: &crutch_model::styles::parts::Transition,
+    x_pre: &[f64],
+    z_pre: &[f64],
+    x_post: &[f64],
+    tau_post: f64,
+    z_post: &[f64],
+    p: &[f64],
+) -> Vec<f64> {
+    use ocp_core::{BoundaryArgs, BoundaryFunction, EndpointArgs};
+    let eps = [
+        EndpointArgs {
+            x: x_pre,
+            u: &[0.0],
+            z: z_pre,
+        },
+        EndpointArgs {
+            x: x_post,
+            u: &[tau_post],
+            z: z_post,
+        },
+    ];
+    let no_integrals: [&[f64]; 0] = [];
+    let args = BoundaryArgs {
+        endpoints: &eps,
+        t0: &[0.0, 0.0],
+        duration: &[0.3, 0.3],
+        integrals: &no_integrals,
+        p,
+        v: &[],
+    };
+    let mut out = vec![0.0; tr.num_outputs()];
+    tr.eval(&args, &mut out);
+    out
+}
+
 #[test]
 fn strike_into_double_support_keeps_the_assembly_mode() {
     use crutch_model::config::AssemblyMode;
@@ -359,7 +398,6 @@ fn strike_into_double_support_keeps_the_assembly_mode() {
     use crutch_model::styles::parts::{
         Ctx, FloorPoint, Formulation, Transition, TransitionKind, TransitionOptions,
     };
-    use ocp_core::{BoundaryArgs, BoundaryFunction, EndpointArgs};
     use std::sync::Arc;
     let md = Arc::new(model(true));
     let (l1, l2) = (0.465, 0.2);
@@ -399,29 +437,7 @@ fn strike_into_double_support_keeps_the_assembly_mode() {
             let x_post = post.states_from(&q, &[0.0; 5]);
             let z_pre = vec![0.0; pre.num_algebraics()];
             let z_post = vec![0.0; post.num_algebraics()];
-            let eps = [
-                EndpointArgs {
-                    x: &x_pre,
-                    u: &[0.0],
-                    z: &z_pre,
-                },
-                EndpointArgs {
-                    x: &x_post,
-                    u: &[0.0],
-                    z: &z_post,
-                },
-            ];
-            let no_integrals: [&[f64]; 0] = [];
-            let args = BoundaryArgs {
-                endpoints: &eps,
-                t0: &[0.0, 0.0],
-                duration: &[0.5, 0.5],
-                integrals: &no_integrals,
-                p: &p,
-                v: &[],
-            };
-            let mut out = vec![0.0; tr.num_outputs()];
-            tr.eval(&args, &mut out);
+            let out = transition_outputs(&tr, &x_pre, &z_pre, &x_post, 0.0, &z_post, &p);
             let last = out.len() - 1;
             // every other row holds (the same θ, both contacts at rest) ...
             for i in 0..last {
@@ -459,7 +475,6 @@ fn moment_step_lift_off_row_is_the_released_contact_acceleration() {
     use crutch_model::styles::parts::{
         Ctx, FloorPoint, Formulation, Transition, TransitionKind, TransitionOptions,
     };
-    use ocp_core::{BoundaryArgs, BoundaryFunction, EndpointArgs};
     use std::sync::Arc;
     let md = Arc::new(model(true));
     let (l1, l2) = (0.465, 0.2);
@@ -497,29 +512,7 @@ fn moment_step_lift_off_row_is_the_released_contact_acceleration() {
             .constrained_accel(&q, &v, tau, &[Contact::Tip])
             .expect("regular");
         let z_post = post.algebraics_from(&a, &lam);
-        let eps = [
-            EndpointArgs {
-                x: &x_pre,
-                u: &[0.0],
-                z: &z_pre,
-            },
-            EndpointArgs {
-                x: &x_post,
-                u: &[tau],
-                z: &z_post,
-            },
-        ];
-        let no_integrals: [&[f64]; 0] = [];
-        let args = BoundaryArgs {
-            endpoints: &eps,
-            t0: &[0.0, 0.0],
-            duration: &[0.1, 0.3],
-            integrals: &no_integrals,
-            p: &p,
-            v: &[],
-        };
-        let mut out = vec![0.0; tr.num_outputs()];
-        tr.eval(&args, &mut out);
+        let out = transition_outputs(&tr, &x_pre, &z_pre, &x_post, tau, &z_post, &p);
         let last = out.len() - 1;
         for (i, r) in out[..last].iter().enumerate() {
             assert!(r.abs() < 1e-12, "continuity row {i}: {r}");
