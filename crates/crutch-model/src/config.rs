@@ -454,6 +454,14 @@ pub struct SolverConfig {
     pub mu_strategy: nlp_ipm::options::MuStrategy,
     /// 0 silent, >= 5 prints the iteration table (`print_level`).
     pub print_level: u8,
+    /// Warm-started solves: push of the starting point from its bounds,
+    /// absolute and as a fraction of the interval, for variables and slacks,
+    /// and the smallest starting bound multiplier (IPOPT's
+    /// `warm_start_bound_push`, `…_frac`, `warm_start_slack_bound_push`,
+    /// `…_frac`, `warm_start_mult_bound_push`; 1e-3 as IPOPT). Smaller values
+    /// keep a solution pinned to many bounds (the four-phase cycle) near
+    /// its active set.
+    pub warm_start_bound_push: f64,
 }
 
 impl Default for SolverConfig {
@@ -467,6 +475,7 @@ impl Default for SolverConfig {
             mu_init: o.mu_init,
             mu_strategy: o.mu_strategy,
             print_level: 5,
+            warm_start_bound_push: o.warm_start_bound_push,
         }
     }
 }
@@ -483,6 +492,11 @@ impl SolverConfig {
             mu_strategy: self.mu_strategy,
             print_level: self.print_level,
             record_history: true,
+            warm_start_bound_push: self.warm_start_bound_push,
+            warm_start_bound_frac: self.warm_start_bound_push,
+            warm_start_slack_bound_push: self.warm_start_bound_push,
+            warm_start_slack_bound_frac: self.warm_start_bound_push,
+            warm_start_mult_bound_push: self.warm_start_bound_push,
             ..Default::default()
         }
     }
@@ -910,6 +924,11 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "1",
         "0 silent, >= 5 prints the iteration table",
     ),
+    k(
+        "solver.warm_start_bound_push",
+        "1",
+        "warm starts: push from the bounds (absolute and fraction, variables and slacks) and smallest bound multiplier (IPOPT's warm_start_*_push; 1e-3)",
+    ),
     k("output.dir", "path", "output directory (--out)"),
     k(
         "output.stick_frames",
@@ -1135,6 +1154,7 @@ impl RunConfig {
             ("solver.acceptable_tol", s.acceptable_tol),
             ("solver.max_wall_time_s", s.max_wall_time_s),
             ("solver.mu_init", s.mu_init),
+            ("solver.warm_start_bound_push", s.warm_start_bound_push),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(invalid(name, v, "a positive number"));

@@ -320,3 +320,41 @@ fn shipped_four_phase_config_is_valid() {
         "{guess} is missing"
     );
 }
+
+/// The four-phase style end to end from the command line, as the crate
+/// README gives it (run from the workspace root): the shipped
+/// configuration solves the periodic four-phase cycle on 80 → 160
+/// intervals, passes every post-check (exit 0) and writes a summary with
+/// both double supports and about 13× the two-phase cost.
+#[test]
+fn four_phase_cycle_runs_from_the_command_line() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let out_dir = tmpdir("four_phase");
+    let out = bin()
+        .current_dir(root)
+        .args([
+            "--config",
+            "crates/crutch-model/configs/four_phase.toml",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ])
+        .output()
+        .expect("binary runs");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["status"], "Success");
+    assert_eq!(s["style"], "four-phase");
+    let j = s["objective"].as_f64().unwrap();
+    assert!((j - 13384.49).abs() < 1e-3 * j, "J = {j}");
+    let d: Vec<f64> = s["phase_durations_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(d.len(), 4);
+    assert!(d[1] > 0.03 && d[3] > 0.3, "double supports {d:?}");
+    std::fs::remove_dir_all(&out_dir).ok();
+}
