@@ -774,11 +774,16 @@ impl ocp_core::BoundaryFunction for ClosureTarget {
         a: &ocp_core::BoundaryArgs<'_, D>,
         out: &mut [D],
     ) {
-        let (qa, va) = self.pre.q_v(&self.model, a.endpoints[0].x, a.p);
-        let (qb, vb) = self.post.q_v(&self.model, a.endpoints[1].x, a.p);
-        for i in 0..3 {
-            out[i] = qb[2 + i] - qa[2 + i] - self.target[i];
-            out[3 + i] = vb[2 + i] - va[2 + i] - self.target[3 + i];
+        let r = seam_residual(
+            &self.model,
+            &self.pre,
+            &self.post,
+            a.endpoints[0].x,
+            a.endpoints[1].x,
+            a.p,
+        );
+        for i in 0..6 {
+            out[i] = r[i] - self.target[i];
         }
     }
 }
@@ -814,13 +819,28 @@ fn print_phase_ends(model: &CrutchModel, r: &crutch_model::gait::GaitResult) {
 fn closure_gap(model: &CrutchModel, r: &crutch_model::gait::GaitResult) -> [f64; 6] {
     let s = &r.solution;
     let (last, first) = (&s.phases[3], &s.phases[0]);
-    let (qa, va) =
-        r.gait.phases[3]
-            .layout
-            .q_v(model, &last.states[last.states.len() - 1], &s.parameters);
-    let (qb, vb) = r.gait.phases[0]
-        .layout
-        .q_v(model, &first.states[0], &s.parameters);
+    seam_residual(
+        model,
+        &r.gait.phases[3].layout,
+        &r.gait.phases[0].layout,
+        &last.states[last.states.len() - 1],
+        &first.states[0],
+        &s.parameters,
+    )
+}
+
+/// Angles (σ, φ, θ) and rates of the post state `xb` minus those of the
+/// pre state `xa` across a seam between two layouts.
+fn seam_residual<D: num_dual::DualNum<Primitive = f64> + Copy>(
+    model: &CrutchModel,
+    pre: &crutch_model::styles::parts::Layout,
+    post: &crutch_model::styles::parts::Layout,
+    xa: &[D],
+    xb: &[D],
+    p: &[D],
+) -> [D; 6] {
+    let (qa, va) = pre.q_v(model, xa, p);
+    let (qb, vb) = post.q_v(model, xb, p);
     [
         qb[2] - qa[2],
         qb[3] - qa[3],
@@ -856,11 +876,16 @@ impl ocp_core::BoundaryFunction for PenalizedClosure {
         self.base.eval(a, out);
         let mut s = D::zero();
         for (k, (pre, post)) in self.seams.iter().enumerate() {
-            let (qa, va) = pre.q_v(&self.model, a.endpoints[2 * k].x, a.p);
-            let (qb, vb) = post.q_v(&self.model, a.endpoints[2 * k + 1].x, a.p);
-            for i in 2..5 {
-                let (dq, dv) = (qb[i] - qa[i], vb[i] - va[i]);
-                s += dq * dq + dv * dv;
+            let r = seam_residual(
+                &self.model,
+                pre,
+                post,
+                a.endpoints[2 * k].x,
+                a.endpoints[2 * k + 1].x,
+                a.p,
+            );
+            for ri in r {
+                s += ri * ri;
             }
         }
         out[0] += s * self.rho;

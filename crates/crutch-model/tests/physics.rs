@@ -351,6 +351,18 @@ fn keep_both_cone_matches_the_impact_map() {
 /// negative for the other closed pose with the same θ (which the θ
 /// continuity row alone would accept), and the mode sign is the sign of
 /// the shoulder flexion σ − φ.
+/// Transition options of the exact statement (no tolerances, μ = 0.8).
+fn exact_options() -> crutch_model::styles::parts::TransitionOptions {
+    crutch_model::styles::parts::TransitionOptions {
+        impulse_friction: false,
+        mu: 0.8,
+        shift_stride: false,
+        touchdown_speed_tolerance: 0.0,
+        continuity_tolerance: 0.0,
+        touchdown_gap: None,
+    }
+}
+
 /// A transition's outputs at the endpoint pair (pre: states, algebraics;
 /// post: states, moment τ⁺, algebraics) with parameters `p`.
 #[allow(clippy::too_many_arguments)]
@@ -395,9 +407,7 @@ fn strike_into_double_support_keeps_the_assembly_mode() {
     use crutch_model::config::AssemblyMode;
     use crutch_model::model::Phase;
     use crutch_model::styles::layout_of;
-    use crutch_model::styles::parts::{
-        Ctx, FloorPoint, Formulation, Transition, TransitionKind, TransitionOptions,
-    };
+    use crutch_model::styles::parts::{Ctx, FloorPoint, Formulation, Transition, TransitionKind};
     use std::sync::Arc;
     let md = Arc::new(model(true));
     let (l1, l2) = (0.465, 0.2);
@@ -415,14 +425,7 @@ fn strike_into_double_support_keeps_the_assembly_mode() {
                 old: Contact::Tip,
             },
             new_floor: FloorPoint::Stride,
-            opts: TransitionOptions {
-                impulse_friction: false,
-                mu: 0.8,
-                shift_stride: false,
-                touchdown_speed_tolerance: 0.0,
-                continuity_tolerance: 0.0,
-                touchdown_gap: None,
-            },
+            opts: exact_options(),
         };
         let (lo, hi) = tr.bounds();
         let p = [l1, l2, 0.5];
@@ -472,9 +475,7 @@ fn moment_step_lift_off_row_is_the_released_contact_acceleration() {
     use crutch_model::config::AssemblyMode;
     use crutch_model::model::Phase;
     use crutch_model::styles::layout_of;
-    use crutch_model::styles::parts::{
-        Ctx, FloorPoint, Formulation, Transition, TransitionKind, TransitionOptions,
-    };
+    use crutch_model::styles::parts::{Ctx, FloorPoint, Formulation, Transition, TransitionKind};
     use std::sync::Arc;
     let md = Arc::new(model(true));
     let (l1, l2) = (0.465, 0.2);
@@ -487,14 +488,7 @@ fn moment_step_lift_off_row_is_the_released_contact_acceleration() {
         post: post.clone(),
         kind: TransitionKind::LiftOffByMomentStep { old: Contact::Foot },
         new_floor: FloorPoint::L1,
-        opts: TransitionOptions {
-            impulse_friction: false,
-            mu: 0.8,
-            shift_stride: false,
-            touchdown_speed_tolerance: 0.0,
-            continuity_tolerance: 0.0,
-            touchdown_gap: None,
-        },
+        opts: exact_options(),
     };
     let (lo, hi) = tr.bounds();
     assert_eq!((lo.last(), hi.last()), (Some(&0.0), Some(&f64::INFINITY)));
