@@ -136,16 +136,6 @@ pub enum LiftOffKind {
     MomentStep,
 }
 
-impl LiftOffKind {
-    /// Name as in the configuration.
-    pub fn name(self) -> &'static str {
-        match self {
-            LiftOffKind::ForceFree => "force-free",
-            LiftOffKind::MomentStep => "moment-step",
-        }
-    }
-}
-
 /// How the four-phase style enters double support at its two strikes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]

@@ -94,6 +94,7 @@ impl SolveSettings {
 
 /// Style options from the run configuration (bounds, formulation, prescriptions).
 pub fn style_options_from(cfg: &RunConfig) -> StyleOptions {
+    let first = cfg.mesh.schedule().first().copied().unwrap_or(20);
     StyleOptions {
         formulation: cfg.gait.formulation,
         touchdown: cfg.gait.touchdown,
@@ -101,10 +102,10 @@ pub fn style_options_from(cfg: &RunConfig) -> StyleOptions {
         touchdown_speed_tolerance_m_per_s: cfg.gait.touchdown_speed_tolerance_m_per_s,
         double_support_modes: cfg.gait.double_support_modes,
         contact_implicit_epsilon: cfg.gait.contact_implicit_epsilon,
-        intervals: cfg.mesh.schedule().first().copied().unwrap_or(20).max(2),
+        intervals: first.max(2),
         // double supports (four-phase) are short: a quarter of the
         // single supports' intervals, at least 5
-        double_support_intervals: (cfg.mesh.schedule().first().copied().unwrap_or(20) / 4).max(5),
+        double_support_intervals: (first / 4).max(5),
         bounds: cfg.gait.bounds.clone(),
         prescribed_speed_m_per_s: cfg.gait.prescribed_speed_m_per_s,
         prescribed_stride_m: cfg.gait.prescribed_stride_m,

@@ -74,12 +74,12 @@ impl Phase {
     }
 }
 
-/// The crutch-gait model: parameters, derived values, passive hip, and the
 /// `h²` [m²] below which [`CrutchModel::four_bar_pose`] continues the
 /// shoulder's distance `h` from the hip → tip line by the tangent of `√h²`
 /// (0.5 cm²).
 pub const FOUR_BAR_H2_JOIN: f64 = 0.5e-4;
 
+/// The crutch-gait model: parameters, derived values, passive hip, and the
 /// equations of motion built with `autodiff_dyn::planar`.
 #[derive(Clone, Debug)]
 pub struct CrutchModel {

@@ -789,37 +789,10 @@ fn contact_implicit_run_reports_no_double_support() {
     assert!(r.checks.all_passed);
 }
 
-/// The periodic four-phase cycle (moment-step lift-offs, first double
-/// support shoulder-flexed, second extended) that the independent
-/// CasADi + IPOPT implementation `benches/casadi_four_phase.py` found and
-/// refined to 80/20 intervals. The reference point satisfies our
-/// four-phase statement (the two implementations agree), and our solver,
-/// started from it, converges to the same optimum: a real periodic gait
-/// with both double supports, all post-checks passing, at about 13× the
-/// two-phase cost.
-#[test]
-fn four_phase_cycle_of_the_reference_implementation_is_reproduced() {
-    use crutch_model::config::{AssemblyMode, LiftOffKind};
-    use crutch_model::styles::four_phase::guess_from_reference_json;
+/// At the problem's own guess: (largest row violation, objective, number
+/// of constraint rows) of its Hermite–Simpson transcription.
+fn at_guess(gp: &crutch_model::styles::GaitProblem) -> (f64, f64, usize) {
     use nlp_ipm::NlpProblem;
-    let _serial = serial();
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../benches/results/casadi_four_phase_solution_gap-td-cold_moment-step_fe_N10x5_refined_N80x20.json"
-    );
-    let text = std::fs::read_to_string(path).expect("reference solution");
-    let reference: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let j_ref = reference["J"].as_f64().unwrap();
-    let opts = StyleOptions {
-        intervals: 80,
-        double_support_intervals: 20,
-        lift_off: LiftOffKind::MomentStep,
-        double_support_modes: [AssemblyMode::ShoulderFlexed, AssemblyMode::ShoulderExtended],
-        ..Default::default()
-    };
-    let mut gp = FourPhase.build(model(), &opts).unwrap();
-    gp.guess = guess_from_reference_json(&gp, &text).unwrap();
-    // the reference point is feasible for our statement
     let nlp = gp
         .problem
         .transcribe(
@@ -838,6 +811,79 @@ fn four_phase_cycle_of_the_reference_implementation_is_reproduced() {
     let worst = (0..m)
         .map(|j| (gl[j] - g[j]).max(g[j] - gu[j]).max(0.0))
         .fold(0.0, f64::max);
+    (worst, nlp.objective(&x), m)
+}
+
+/// The touchdown-gap stage of the four-phase style: two more rows per soft
+/// touchdown (`C_new q̇⁻ ∓ δ`), a point touching down at rest is feasible
+/// with δ = 0, and the objective is δ + 1e-4 · (scaled J).
+#[test]
+fn touchdown_gap_stage_rows_and_objective() {
+    use crutch_model::config::{AssemblyMode, LiftOffKind};
+    use crutch_model::styles::four_phase::guess_from_reference_json;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../benches/results/casadi_four_phase_solution_gap-td-cold_moment-step_fe_N10x5.json"
+    );
+    let text = std::fs::read_to_string(path).expect("reference solution");
+    let mut opts = StyleOptions {
+        intervals: 10,
+        double_support_intervals: 5,
+        lift_off: LiftOffKind::MomentStep,
+        double_support_modes: [AssemblyMode::ShoulderFlexed, AssemblyMode::ShoulderExtended],
+        ..Default::default()
+    };
+    let mut exact = FourPhase.build(model(), &opts).unwrap();
+    exact.guess = guess_from_reference_json(&exact, &text).unwrap();
+    let (w_exact, f_exact, m_exact) = at_guess(&exact);
+    opts.minimize_touchdown_gap = true;
+    let mut gap = FourPhase.build(model(), &opts).unwrap();
+    let guess = guess_from_reference_json(&exact, &text).unwrap();
+    let objective_at = |delta: f64, gap: &mut crutch_model::styles::GaitProblem| {
+        let mut g = guess.clone();
+        g.parameters.as_mut().unwrap().push(delta);
+        gap.guess = g;
+        at_guess(gap)
+    };
+    let (w0, f0, m_gap) = objective_at(0.0, &mut gap);
+    let (_, f2, _) = objective_at(2.0, &mut gap);
+    assert_eq!(m_gap, m_exact + 4, "two more rows per soft touchdown");
+    assert!(w_exact < 1e-5 && w0 < 1e-5, "{w_exact:e}, {w0:e}");
+    assert!((f0 - 1e-4 * f_exact).abs() < 1e-12, "{f0} vs {f_exact}");
+    assert!((f2 - f0 - 2.0).abs() < 1e-12, "the objective is δ + …");
+}
+
+/// The periodic four-phase cycle (moment-step lift-offs, first double
+/// support shoulder-flexed, second extended) that the independent
+/// CasADi + IPOPT implementation `benches/casadi_four_phase.py` found and
+/// refined to 80/20 intervals. The reference point satisfies our
+/// four-phase statement (the two implementations agree), and our solver,
+/// started from it, converges to the same optimum: a real periodic gait
+/// with both double supports, all post-checks passing, at about 13× the
+/// two-phase cost.
+#[test]
+fn four_phase_cycle_of_the_reference_implementation_is_reproduced() {
+    use crutch_model::config::{AssemblyMode, LiftOffKind};
+    use crutch_model::styles::four_phase::guess_from_reference_json;
+    let _serial = serial();
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../benches/results/casadi_four_phase_solution_gap-td-cold_moment-step_fe_N10x5_refined_N80x20.json"
+    );
+    let text = std::fs::read_to_string(path).expect("reference solution");
+    let reference: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let j_ref = reference["J"].as_f64().unwrap();
+    let opts = StyleOptions {
+        intervals: 80,
+        double_support_intervals: 20,
+        lift_off: LiftOffKind::MomentStep,
+        double_support_modes: [AssemblyMode::ShoulderFlexed, AssemblyMode::ShoulderExtended],
+        ..Default::default()
+    };
+    let mut gp = FourPhase.build(model(), &opts).unwrap();
+    gp.guess = guess_from_reference_json(&gp, &text).unwrap();
+    // the reference point is feasible for our statement
+    let (worst, _, _) = at_guess(&gp);
     // (rows in our scaling; IPOPT stopped at 1e-8 in its own)
     assert!(
         worst < 1e-5,

@@ -563,3 +563,65 @@ fn moment_step_lift_off_row_is_the_released_contact_acceleration() {
     }
     assert!(lifts > 0 && presses > 0, "lifts {lifts}, presses {presses}");
 }
+
+/// The touchdown-gap rows of a soft strike, `C_new q̇⁻ ∓ δ` with δ the
+/// static parameter `p[k]`: they hold exactly when every component of the
+/// touching-down point's velocity is at most δ in size.
+#[test]
+fn touchdown_gap_rows_bound_the_touchdown_speed() {
+    use crutch_model::config::AssemblyMode;
+    use crutch_model::model::Phase;
+    use crutch_model::styles::layout_of;
+    use crutch_model::styles::parts::{Ctx, FloorPoint, Formulation, Transition, TransitionKind};
+    use std::sync::Arc;
+    let md = Arc::new(model(true));
+    let (l1, l2) = (0.465, 0.2);
+    let pre = layout_of(Phase::SwingOnCrutches, Formulation::Partitioned);
+    let mut post = layout_of(Phase::DoubleSupport2, Formulation::Partitioned);
+    post.assembly = AssemblyMode::ShoulderFlexed;
+    let mut opts = exact_options();
+    opts.touchdown_gap = Some(3);
+    let tr = Transition {
+        ctx: Ctx { model: md.clone() },
+        pre: pre.clone(),
+        post: post.clone(),
+        kind: TransitionKind::SoftStrike {
+            new: Contact::Foot,
+            old: Contact::Tip,
+        },
+        new_floor: FloorPoint::Stride,
+        opts,
+    };
+    let (lo, hi) = tr.bounds();
+    let (q, h2): ([f64; 5], f64) = md.four_bar_pose(0.22, [l1 + l2, 0.0], [l1, 0.0], 1.0);
+    assert!(h2 > 0.0);
+    // the swing's rates move the feet: (σ̇, φ̇, θ̇) = (0.3, −0.2, 0.5) rad/s
+    let x_pre = {
+        let mut x = pre.states_from(&q, &[0.0; 5]);
+        x[3..6].copy_from_slice(&[0.3, -0.2, 0.5]);
+        x
+    };
+    let p0 = [l1, l2, 0.5, 0.0];
+    let (qf, vf) = pre.q_v(&md, &x_pre, &p0);
+    let w = md.contact_velocity(Contact::Foot, &qf, &vf);
+    let speed = w[0].abs().max(w[1].abs());
+    assert!(speed > 0.05, "the feet move: {w:?}");
+    let x_post = post.states_from(&qf, &md.four_bar_velocity(&qf, vf[4]));
+    let z_pre = vec![0.0; pre.num_algebraics()];
+    let z_post = vec![0.0; post.num_algebraics()];
+    for (delta, holds) in [
+        (0.5 * speed, false),
+        (0.999 * speed, false),
+        (1.001 * speed, true),
+        (2.0 * speed, true),
+    ] {
+        let p = [l1, l2, 0.5, delta];
+        let out = transition_outputs(&tr, &x_pre, &z_pre, &x_post, 0.0, &z_post, &p);
+        // the 4 gap rows follow the position (2) and continuity (θ, θ̇) rows
+        let rows = 4..8;
+        let ok = rows
+            .clone()
+            .all(|i| out[i] >= lo[i] - 1e-12 && out[i] <= hi[i] + 1e-12);
+        assert_eq!(ok, holds, "δ = {delta}, speed {speed}: {:?}", &out[rows]);
+    }
+}

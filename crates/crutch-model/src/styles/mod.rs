@@ -113,7 +113,10 @@ pub struct StyleOptions {
     /// the objective is `δ + 1e-4 · (scaled J)`: the solver looks for the
     /// cycle whose touchdowns come closest to rest, with everything else of
     /// the problem exact. δ = 0 at its solution is a feasible point of the
-    /// gait problem, solved from there ([`crate::gait::solve_default`]).
+    /// gait problem (the parameters without δ), to start it from. This is
+    /// how the reference implementation found the four-phase cycle; nlp-ipm
+    /// does not yet solve this stage from the key-pose guess (the
+    /// `four_phase_study` example's `GAPFIRST=1`).
     pub minimize_touchdown_gap: bool,
     /// Two-phase style, contact-implicit: if set, the swinging contact of
     /// each single support (crutch tips in stance, feet in swing) may touch
