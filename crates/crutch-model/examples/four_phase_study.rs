@@ -611,19 +611,11 @@ fn main() {
             );
         }
         let r = solve_gait_from(gp, &settings, prev.as_ref()).expect("four-phase solve");
-        let d = &r.metrics.phase_durations_s;
         println!(
-            "| {t}{}{} | {:?} | {:.1} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} | {} |",
+            "| {t}{}{} | {} | {:.1} | {} |",
             closure.map_or(String::new(), |v| format!(" (closure {v})")),
             tau.map_or(String::new(), |v| format!(" (τ ≤ {v})")),
-            r.status,
-            r.metrics.objective,
-            d[0],
-            d[1],
-            d[2],
-            d[3],
-            r.metrics.step_lengths_m[0],
-            r.metrics.step_lengths_m[1],
+            result_cells(&r),
             r.metrics.peak_shoulder_moment_nm,
             r.iterations
         );
@@ -723,19 +715,7 @@ fn closure_homotopy(
             },
         ));
         let r = solve_gait_from(gp, settings, Some(&prev)).expect("four-phase solve");
-        let d = &r.metrics.phase_durations_s;
-        println!(
-            "| {s_try:.4} | {:?} | {:.1} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {} |",
-            r.status,
-            r.metrics.objective,
-            d[0],
-            d[1],
-            d[2],
-            d[3],
-            r.metrics.step_lengths_m[0],
-            r.metrics.step_lengths_m[1],
-            r.iterations
-        );
+        println!("| {s_try:.4} | {} | {} |", result_cells(&r), r.iterations);
         if r.success() {
             s = s_try;
             prev = r.solution.clone();
@@ -755,6 +735,16 @@ fn closure_homotopy(
         }
     }
     println!("    homotopy reached s = {s:.4}");
+}
+
+/// Table cells `status | J | T1 | T2 | T3 | T4 | L1 | L2` of a four-phase result.
+fn result_cells(r: &crutch_model::gait::GaitResult) -> String {
+    let d = &r.metrics.phase_durations_s;
+    let l = &r.metrics.step_lengths_m;
+    format!(
+        "{:?} | {:.1} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3}",
+        r.status, r.metrics.objective, d[0], d[1], d[2], d[3], l[0], l[1]
+    )
 }
 
 /// `(stance start − DS2 end) − target` for the angles and rates (6 rows).
