@@ -121,9 +121,6 @@ impl Core {
         for v in self.sigma.iter_mut() {
             *v = 1.0;
         }
-        // No internal shift here: a zero pivot goes to the pivoted LBLᵀ, whose
-        // pivots reveal a singular system.
-        self.kkt.shift_value = 0.0;
         self.kkt.fill(None, &self.jac, &self.sigma, 0.0, 0.0);
         if self.kkt.factor() != FactorOutcome::Ok {
             return;
@@ -141,39 +138,7 @@ impl Core {
         for j in 0..lay.m {
             self.kv[nw + j] = 0.0;
         }
-        // Refinement against the unshifted matrix. If it does not converge
-        // the matrix [[I, Aᵀ], [A, 0]] is singular (rank-deficient J): IPOPT's
-        // least-squares computation fails then and keeps y = 0.
-        self.kres.copy_from_slice(&self.kv);
         self.kkt.solve_in_place(&mut self.kv);
-        if self.kkt.shift != 0.0 {
-            let dim = self.kkt.dim;
-            let mut r = std::mem::take(&mut self.sol.w);
-            r.resize(dim, 0.0);
-            let bnorm = norm_inf(&self.kres).max(1e-300);
-            let mut converged = false;
-            for _ in 0..10 {
-                self.kkt.matvec(&self.kv, &mut r);
-                for i in 0..dim {
-                    r[i] = self.kres[i] - r[i];
-                }
-                let ratio = norm_inf(&r) / (bnorm + norm_inf(&self.kv).min(1e6 * bnorm));
-                if ratio <= 1e-10 {
-                    converged = true;
-                    break;
-                }
-                self.kkt.solve_in_place(&mut r);
-                for i in 0..dim {
-                    self.kv[i] += r[i];
-                }
-            }
-            r.truncate(nw);
-            self.sol.w = r;
-            if !converged {
-                self.kkt.have_factor = false;
-                return;
-            }
-        }
         let y = &self.kv[nw..];
         if y.iter().all(|v| v.is_finite()) && norm_inf(y) <= self.opts.constr_mult_init_max {
             self.it.y.copy_from_slice(y);

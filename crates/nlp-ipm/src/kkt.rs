@@ -15,16 +15,10 @@
 //! precomputed slot map and refactors numerically into preallocated storage
 //! with one pre-sized `MemBuffer`. The inertia is read from D.
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
-use faer::perm::PermRef;
-use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, IntranodeLbltRef, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw,
-    SymmetricOrdering, factorize_symbolic_cholesky, supernodal,
-};
-use faer::sparse::linalg::{SupernodalThreshold, amd};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
-use faer::{Conj, MatMut, Par, Side};
+use crate::ldl::MultifrontalLdl;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::SymbolicSparseColMat;
+use faer::sparse::linalg::amd;
 
 /// Outcome of one numeric factorization.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,12 +37,9 @@ pub(crate) struct Kkt {
     pub nw: usize,
     pub m: usize,
     pub dim: usize,
-    symb: SymbolicSparseColMat<usize>,
-    chol: SymbolicCholesky<usize>,
-    /// Values of the lower triangle (CSC order).
+    /// Values of the permuted upper triangle (CSC order).
     vals: Vec<f64>,
-    lvals: Vec<f64>,
-    buf: MemBuffer,
+    ldl: MultifrontalLdl,
     hess_slot: Vec<usize>,
     jac_slot: Vec<usize>,
     slack_slot: Vec<usize>,
@@ -69,34 +60,11 @@ pub(crate) struct Kkt {
     pub max_pivot: f64,
     /// True once a factorization succeeded (the factor can be used to solve).
     pub have_factor: bool,
-    /// Bunch–Kaufman (intranode LBLᵀ) data: used when the unpivoted LDLᵀ
-    /// breaks down on a zero pivot or reports a wrong inertia.
-    subdiag: Vec<f64>,
-    perm_fwd: Vec<usize>,
-    perm_inv: Vec<usize>,
-    /// The current factor is the LBLᵀ one.
-    use_lblt: bool,
-    /// Consecutive factorizations in which LDLᵀ failed but LBLᵀ succeeded.
-    ldlt_misses: usize,
-    /// Supernodal symbolic factorization for the LBLᵀ fallback, built on first
-    /// use when the main one is simplicial (with its own values and workspace).
-    sn: Option<(SymbolicCholesky<usize>, Vec<f64>, MemBuffer)>,
-    /// Take "too many negative pivots" of the LDLᵀ at face value (no LBLᵀ check).
-    pub trust_wrong_inertia: bool,
-    /// δ_c of the last `fill`.
-    dc_filled: f64,
-    /// Size of the internal shift tried when LDLᵀ meets a zero pivot with δ_c = 0.
-    pub shift_value: f64,
-    /// Internal shift of the constraint diagonal present in the current factor
-    /// (−shift on the y diagonal). `matvec` always applies the unshifted
-    /// matrix, so iterative refinement converges to the unshifted solution.
-    pub shift: f64,
-    /// Consecutive factorizations at δ_c = 0 that needed the shift.
-    shift_streak: usize,
-    /// Number of LBLᵀ / LDLᵀ factorizations and of solves (statistics).
-    pub n_lblt: usize,
-    pub n_ldlt: usize,
+    /// Number of numeric factorizations and of solves (statistics).
+    pub n_factorizations: usize,
     pub n_solves: usize,
+    /// Columns delayed to a parent front, summed over the factorizations.
+    pub n_delayed: usize,
 }
 
 impl Kkt {
@@ -179,33 +147,13 @@ impl Kkt {
         let nnz = row_idx.len();
         let row_of = row_idx.clone();
         let col_ptr_v = col_ptr.clone();
-        let symb = SymbolicSparseColMat::<usize>::new_checked(dim, dim, col_ptr, None, row_idx);
-        let chol = factorize_symbolic_cholesky(
-            symb.as_ref(),
-            Side::Upper,
-            SymmetricOrdering::Identity,
-            CholeskySymbolicParams {
-                supernodal_flop_ratio_threshold: SupernodalThreshold::AUTO,
-                ..Default::default()
-            },
-        )
-        .map_err(|e| format!("symbolic factorization failed: {e:?}"))?;
-        let req = StackReq::any_of(&[
-            chol.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
-            chol.factorize_numeric_intranode_lblt_scratch::<f64>(Par::Seq, Default::default()),
-            chol.solve_in_place_scratch::<f64>(1, Par::Seq),
-        ]);
-        let buf = MemBuffer::try_new(req).map_err(|_| "out of memory for the KKT workspace")?;
-        let lvals = vec![0.0; chol.len_val()];
+        let ldl = MultifrontalLdl::new(dim, &col_ptr, &row_idx)?;
         Ok(Self {
             nw,
             m,
             dim,
-            symb,
-            chol,
             vals: vec![0.0; nnz],
-            lvals,
-            buf,
+            ldl,
             hess_slot,
             jac_slot,
             slack_slot,
@@ -216,24 +164,13 @@ impl Kkt {
             min_pivot: 0.0,
             max_pivot: 0.0,
             have_factor: false,
-            subdiag: vec![0.0; dim],
-            perm_fwd: (0..dim).collect(),
-            perm_inv: (0..dim).collect(),
             amd_fwd: fwd,
             work: vec![0.0; dim],
             work2: vec![0.0; dim],
-            use_lblt: false,
-            ldlt_misses: 0,
-            sn: None,
-            trust_wrong_inertia: true,
-            dc_filled: 0.0,
-            shift_value: 1e-9,
-            shift: 0.0,
-            shift_streak: 0,
             col_ptr_v,
-            n_lblt: 0,
-            n_ldlt: 0,
+            n_factorizations: 0,
             n_solves: 0,
+            n_delayed: 0,
         })
     }
 
@@ -265,236 +202,32 @@ impl Kkt {
         for i in self.nw..self.dim {
             self.vals[self.diag_slot[i]] -= delta_c;
         }
-        self.dc_filled = delta_c;
-        self.shift = 0.0;
     }
 
-    fn set_shift(&mut self, shift: f64) {
-        let d = shift - self.shift;
-        for i in self.nw..self.dim {
-            self.vals[self.diag_slot[i]] -= d;
-        }
-        self.shift = shift;
-    }
-
-    /// Numeric factorization of the filled matrix and inertia check: the
-    /// unpivoted LDLᵀ first; if it breaks down or its inertia is not the
-    /// required one (which an unpivoted factorization can also report
-    /// because of the elimination order), the intranode Bunch–Kaufman LBLᵀ
-    /// gives the inertia. After repeated LDLᵀ misses LBLᵀ is used directly.
+    /// Numeric factorization of the filled matrix (multifrontal LDLᵀ with
+    /// threshold pivoting) and the inertia check against (n_w, m, 0).
     pub fn factor(&mut self) -> FactorOutcome {
         self.have_factor = false;
+        self.n_factorizations += 1;
         if self.vals.iter().any(|v| !v.is_finite()) {
             return FactorOutcome::Singular;
         }
-        // After repeated LDLᵀ misses go to LBLᵀ directly, retrying LDLᵀ
-        // every 8th factorization.
-        let skip_ldlt = self.ldlt_misses >= 3 && !self.ldlt_misses.is_multiple_of(8);
-        if !skip_ldlt {
-            // When δ_c = 0 keeps meeting zero pivots, start with the shift
-            // (re-testing the unshifted matrix every 10th time).
-            if self.dc_filled == 0.0
-                && self.m > 0
-                && self.shift_value > 0.0
-                && self.shift_streak >= 2
-                && !self.shift_streak.is_multiple_of(10)
-            {
-                self.set_shift(self.shift_value);
-                let out = self.factor_ldlt();
-                if out == FactorOutcome::Ok {
-                    self.shift_streak += 1;
-                    return out;
-                }
-                self.set_shift(0.0);
-            }
-            let out = self.factor_ldlt();
-            if out == FactorOutcome::Ok {
-                self.ldlt_misses = 0;
-                return out;
-            }
-            if out == FactorOutcome::WrongInertia && self.trust_wrong_inertia {
-                return out;
-            }
-            if out == FactorOutcome::Singular
-                && self.dc_filled == 0.0
-                && self.m > 0
-                && self.shift_value > 0.0
-            {
-                // Zero pivot from the elimination order: retry quasi-definite.
-                self.set_shift(self.shift_value);
-                let out = self.factor_ldlt();
-                if out == FactorOutcome::Ok {
-                    self.shift_streak += 1;
-                    return out;
-                }
-                self.set_shift(0.0);
-            }
-            if out == FactorOutcome::Ok && self.dc_filled == 0.0 {
-                self.shift_streak = 0;
-            }
-        }
-        let out = self.factor_lblt();
-        if out == FactorOutcome::Ok {
-            self.ldlt_misses += 1;
-        }
-        out
-    }
-
-    fn outcome(&mut self, neg: usize, zero: usize) -> FactorOutcome {
-        self.n_neg = neg;
-        self.n_zero = zero;
-        if zero > 0 {
+        let inertia = self.ldl.factor(&self.vals);
+        self.n_delayed += self.ldl.delayed;
+        self.min_pivot = self.ldl.min_pivot;
+        self.max_pivot = self.ldl.max_pivot;
+        self.n_neg = inertia.negative;
+        self.n_zero = inertia.zero;
+        if inertia.zero > 0 {
             FactorOutcome::Singular
-        } else if neg > self.m {
+        } else if inertia.negative > self.m {
             FactorOutcome::WrongInertia
-        } else if neg < self.m {
+        } else if inertia.negative < self.m {
             FactorOutcome::TooFewNegative
         } else {
             self.have_factor = true;
             FactorOutcome::Ok
         }
-    }
-
-    fn factor_ldlt(&mut self) -> FactorOutcome {
-        self.use_lblt = false;
-        self.n_ldlt += 1;
-        let a = SparseColMatRef::new(self.symb.as_ref(), &self.vals);
-        let res = self.chol.factorize_numeric_ldlt(
-            &mut self.lvals,
-            a,
-            Side::Upper,
-            LdltRegularization::default(),
-            Par::Seq,
-            MemStack::new(&mut self.buf),
-            Default::default(),
-        );
-        if res.is_err() {
-            return FactorOutcome::Singular;
-        }
-        let (mut neg, mut zero) = (0usize, 0usize);
-        let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
-        let mut count = |d: f64| {
-            dmin = dmin.min(d.abs());
-            dmax = dmax.max(d.abs());
-            if !d.is_finite() || d.abs() < 1e-300 {
-                zero += 1;
-            } else if d < 0.0 {
-                neg += 1;
-            }
-        };
-        match self.chol.raw() {
-            SymbolicCholeskyRaw::Simplicial(s) => {
-                let cp = s.col_ptr();
-                for &c in &cp[..self.dim] {
-                    count(self.lvals[c]);
-                }
-            }
-            SymbolicCholeskyRaw::Supernodal(s) => {
-                let f = supernodal::SupernodalLdltRef::<usize, f64>::new(s, &self.lvals);
-                for k in 0..s.n_supernodes() {
-                    let v = f.supernode(k).val();
-                    for i in 0..v.ncols() {
-                        count(v[(i, i)]);
-                    }
-                }
-            }
-        }
-        self.min_pivot = dmin;
-        self.max_pivot = dmax;
-        self.outcome(neg, zero)
-    }
-
-    fn factor_lblt(&mut self) -> FactorOutcome {
-        self.use_lblt = true;
-        self.n_lblt += 1;
-        if matches!(self.chol.raw(), SymbolicCholeskyRaw::Simplicial(_)) && self.sn.is_none() {
-            let chol = match factorize_symbolic_cholesky(
-                self.symb.as_ref(),
-                Side::Upper,
-                SymmetricOrdering::Identity,
-                CholeskySymbolicParams {
-                    supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-                    ..Default::default()
-                },
-            ) {
-                Ok(c) => c,
-                Err(_) => return FactorOutcome::Singular,
-            };
-            let req = StackReq::any_of(&[
-                chol.factorize_numeric_intranode_lblt_scratch::<f64>(Par::Seq, Default::default()),
-                chol.solve_in_place_scratch::<f64>(1, Par::Seq),
-            ]);
-            let Ok(buf) = MemBuffer::try_new(req) else {
-                return FactorOutcome::Singular;
-            };
-            let lv = vec![0.0; chol.len_val()];
-            self.sn = Some((chol, lv, buf));
-        }
-        let a = SparseColMatRef::new(self.symb.as_ref(), &self.vals);
-        let (chol, lvals, buf) = match &mut self.sn {
-            Some((c, l, b)) => (&*c, l, b),
-            None => (&self.chol, &mut self.lvals, &mut self.buf),
-        };
-        let _ = chol.factorize_numeric_intranode_lblt(
-            lvals,
-            &mut self.subdiag,
-            &mut self.perm_fwd,
-            &mut self.perm_inv,
-            a,
-            Side::Upper,
-            Par::Seq,
-            MemStack::new(buf),
-            Default::default(),
-        );
-        let SymbolicCholeskyRaw::Supernodal(s) = chol.raw() else {
-            return FactorOutcome::Singular;
-        };
-        let lvals: &[f64] = lvals;
-        let (mut neg, mut zero) = (0usize, 0usize);
-        let (mut dmin, mut dmax) = (f64::INFINITY, 0.0f64);
-        let begin = s.supernode_begin();
-        for k in 0..s.n_supernodes() {
-            let start = begin[k];
-            let v = {
-                let sub = &lvals[s.col_ptr_for_val()[k]..s.col_ptr_for_val()[k + 1]];
-                let ncols = s.supernode_end()[k] - start;
-                (sub, sub.len() / ncols.max(1), ncols)
-            };
-            let (sub, nrows, ncols) = v;
-            let diag = |i: usize| sub[i * nrows + i];
-            let mut i = 0;
-            while i < ncols {
-                let e = self.subdiag[start + i];
-                if e != 0.0 && i + 1 < ncols {
-                    let (a, c) = (diag(i), diag(i + 1));
-                    let det = a * c - e * e;
-                    let scale = a.abs().max(c.abs()).max(e.abs());
-                    dmax = dmax.max(scale);
-                    dmin = dmin.min(det.abs() / scale.max(1e-300));
-                    if !det.is_finite() || det == 0.0 {
-                        zero += 2;
-                    } else if det < 0.0 {
-                        neg += 1;
-                    } else if a + c < 0.0 {
-                        neg += 2;
-                    }
-                    i += 2;
-                } else {
-                    let d = diag(i);
-                    dmin = dmin.min(d.abs());
-                    dmax = dmax.max(d.abs());
-                    if !d.is_finite() || d.abs() < 1e-300 {
-                        zero += 1;
-                    } else if d < 0.0 {
-                        neg += 1;
-                    }
-                    i += 1;
-                }
-            }
-        }
-        self.min_pivot = dmin;
-        self.max_pivot = dmax;
-        self.outcome(neg, zero)
     }
 
     /// Solve in place with the current factor (rhs length `dim`).
@@ -503,34 +236,13 @@ impl Kkt {
         for (w, &o) in self.work.iter_mut().zip(&self.amd_fwd) {
             *w = rhs[o];
         }
-        let x = MatMut::from_column_major_slice_mut(&mut self.work, self.dim, 1);
-        if self.use_lblt {
-            let perm = PermRef::new_checked(&self.perm_fwd, &self.perm_inv, self.dim);
-            let (chol, lvals, buf) = match &mut self.sn {
-                Some((c, l, b)) => (&*c, &*l, b),
-                None => (&self.chol, &self.lvals, &mut self.buf),
-            };
-            IntranodeLbltRef::new(chol, lvals, &self.subdiag, perm).solve_in_place_with_conj(
-                Conj::No,
-                x,
-                Par::Seq,
-                MemStack::new(buf),
-            );
-        } else {
-            LdltRef::new(&self.chol, &self.lvals).solve_in_place_with_conj(
-                Conj::No,
-                x,
-                Par::Seq,
-                MemStack::new(&mut self.buf),
-            );
-        }
+        self.ldl.solve_in_place(&mut self.work);
         for (&w, &o) in self.work.iter().zip(&self.amd_fwd) {
             rhs[o] = w;
         }
     }
 
-    /// out = K v for the filled (symmetric) matrix (original ordering; the
-    /// internal shift is not included).
+    /// out = K v for the filled (symmetric) matrix (original ordering).
     pub fn matvec(&mut self, v: &[f64], out: &mut [f64]) {
         for (w, &o) in self.work.iter_mut().zip(&self.amd_fwd) {
             *w = v[o];
@@ -552,11 +264,6 @@ impl Kkt {
         }
         for (&w, &o) in self.work2.iter().zip(&self.amd_fwd) {
             out[o] = w;
-        }
-        if self.shift != 0.0 {
-            for i in self.nw..self.dim {
-                out[i] += self.shift * v[i];
-            }
         }
     }
 }

@@ -22,6 +22,7 @@ pub mod solution;
 mod init;
 mod iterate;
 mod kkt;
+mod ldl;
 mod line_search;
 mod mu_update;
 mod output;

@@ -142,8 +142,8 @@ pub(crate) fn print_summary<P: NlpProblem + ?Sized>(
         c.hessian
     );
     println!(
-        "KKT: dimension {}, LDL^T factorizations {}, LBL^T factorizations {}, solves {}",
-        core.kkt.dim, core.kkt.n_ldlt, core.kkt.n_lblt, core.kkt.n_solves
+        "KKT: dimension {}, LDL^T factorizations {}, delayed pivots {}, solves {}",
+        core.kkt.dim, core.kkt.n_factorizations, core.kkt.n_delayed, core.kkt.n_solves
     );
     let total = sh.start.elapsed().as_secs_f64();
     let fact = sh.t_factor + core.t_factor;

@@ -582,7 +582,6 @@ impl Core {
         self.compute_sigma();
         self.newton_rhs();
         self.pert.start(self.mu);
-        self.kkt.shift_value = self.pert.delta_cd();
         let mut bad_refinement = 0;
         let mut first = !self.pert.predicted && self.pert.dc == 0.0;
         loop {
@@ -1175,7 +1174,7 @@ fn build_result<P: NlpProblem + ?Sized>(
             pd,
             sh,
             (core.t_factor, core.t_solve),
-            core.kkt.n_ldlt + core.kkt.n_lblt,
+            core.kkt.n_factorizations,
         ),
         history: sh.history.clone(),
     }
