@@ -45,12 +45,23 @@ work-energy balance, min lambda_y, clearance on a fine resampling.
 
 Usage: benches/.venv/bin/python benches/casadi_crutch.py [--nodes 20,40,80] [--check]
 Output: benches/results/casadi_crutch.json (one record per mesh) and a table.
+
+Robustness mode (benches/robustness.sh runs it next to gaitopt's example):
+  casadi_crutch.py --starts FILE [--nodes 10] [--transcription hermite-simpson|trapezoidal]
+solves the perturbed starts that `robustness --emit-starts FILE` drew, cold
+on one mesh, and prints one JSON line per start (start, status, objective,
+iterations, class) and a summary line (starts, success, default_optimum,
+other_optimum, failed, default_objective, ...). Trapezoidal collocation
+(x_{k+1} - x_k - h/2 (f_k + f_{k+1}) = 0 on the mesh nodes, trapezoid
+quadrature of tau^2) exists only in this mode.
 """
 
 import argparse
+import contextlib
 import json
 import math
 import os
+import sys
 import time
 
 # IPOPT's MUMPS calls the OpenBLAS that CasADi bundles; one thread (set before
@@ -256,6 +267,7 @@ def self_check():
 # ---------------------------------------------------------------------------
 # The OCP
 # ---------------------------------------------------------------------------
+TRANSCRIPTIONS = ("hermite-simpson", "trapezoidal")
 NZ = 12   # per collocation point: angles(3), rates(3), accelerations(3), lambda(2), tau
 NG = 8    # globals: T1, T3, L1, L2, LamT_x, LamT_y, LamF_x, LamF_y
 IT1, IT3, IL1, IL2, ILT, ILF = 0, 1, 2, 3, 4, 6
@@ -312,9 +324,14 @@ def z_bounds():
 
 
 class CrutchOCP:
-    def __init__(self, N, cost_scale=1e-4, impulse_friction=True):
+    def __init__(self, N, cost_scale=1e-4, impulse_friction=True, transcription="hermite-simpson"):
+        if transcription not in TRANSCRIPTIONS:
+            raise ValueError(f"transcription {transcription!r}: expected one of {TRANSCRIPTIONS}")
         self.N = N
-        K = 2 * N + 1
+        self.transcription = transcription
+        hs = transcription == "hermite-simpson"
+        # HS: node, midpoint, node, ...; trapezoidal: the mesh nodes only
+        K = 2 * N + 1 if hs else N + 1
         self.K = K
         nw = 2 * NZ * K + NG
         w = ca.SX.sym("w", nw)
@@ -343,15 +360,22 @@ class CrutchOCP:
             add(path, PATH_LB * K, PATH_UB * K)
             add(swing[:, 1:K - 1], 0.0, ca.inf)          # interior nodes and all midpoints
             h = T / N
-            Xn, Xc = Z[0:6, 0:K:2], Z[0:6, 1:K:2]
-            Fn = ca.vertcat(Z[3:6, 0:K:2], Z[6:9, 0:K:2])
-            Fc = ca.vertcat(Z[3:6, 1:K:2], Z[6:9, 1:K:2])
             a, b = slice(0, N), slice(1, N + 1)
-            interp = Xc - (Xn[:, a] + Xn[:, b]) / 2 - h / 8 * (Fn[:, a] - Fn[:, b])
-            colloc = Xn[:, b] - Xn[:, a] - h / 6 * (Fn[:, a] + 4 * Fc + Fn[:, b])
-            add(ca.vertcat(interp, colloc), 0.0, 0.0)
-            tau_n, tau_c = Z[11, 0:K:2], Z[11, 1:K:2]
-            J = J + h / 6 * ca.sum2(tau_n[:, a] ** 2 + 4 * tau_c ** 2 + tau_n[:, b] ** 2)
+            if hs:
+                Xn, Xc = Z[0:6, 0:K:2], Z[0:6, 1:K:2]
+                Fn = ca.vertcat(Z[3:6, 0:K:2], Z[6:9, 0:K:2])
+                Fc = ca.vertcat(Z[3:6, 1:K:2], Z[6:9, 1:K:2])
+                interp = Xc - (Xn[:, a] + Xn[:, b]) / 2 - h / 8 * (Fn[:, a] - Fn[:, b])
+                colloc = Xn[:, b] - Xn[:, a] - h / 6 * (Fn[:, a] + 4 * Fc + Fn[:, b])
+                add(ca.vertcat(interp, colloc), 0.0, 0.0)
+                tau_n, tau_c = Z[11, 0:K:2], Z[11, 1:K:2]
+                J = J + h / 6 * ca.sum2(tau_n[:, a] ** 2 + 4 * tau_c ** 2 + tau_n[:, b] ** 2)
+            else:
+                # trapezoidal: x_{k+1} - x_k - h/2 (f_k + f_{k+1}) = 0, trapezoid quadrature
+                Xn, Fn = Z[0:6, :], ca.vertcat(Z[3:6, :], Z[6:9, :])
+                add(Xn[:, b] - Xn[:, a] - h / 2 * (Fn[:, a] + Fn[:, b]), 0.0, 0.0)
+                tau_n = Z[11, :]
+                J = J + h / 2 * ca.sum2(tau_n[:, a] ** 2 + tau_n[:, b] ** 2)
         J = J / (L1 + L2)
         mu = P["mu"]
         # E1: crutch strike at (L1, 0), feet released
@@ -423,7 +447,58 @@ def C_num(q, which):
     return np.array(ca.evalf(full_C(f(ca.DM(q)))))
 
 
-def initial_guess(ocp, L1=1.0, L2=1.0, T1=1.0, T3=1.0):
+def closed_pose(phi, tip_x, guess):
+    """(sigma, theta) [rad] of the closed four-bar pose with the feet at
+    (0, 0), the crutch tips at (tip_x, 0) and the trunk angle phi [rad]
+    (Newton; gaitopt's CrutchModel::double_contact_pose)."""
+    l1, l2s, l3 = P["l1"], P["l2s"], P["l3"]
+    z = np.array(guess, dtype=float)
+    for _ in range(60):
+        s, th = z
+        r = np.array([l1 * math.sin(s) - l2s * math.sin(phi) - l3 * math.sin(th) - tip_x,
+                      -l1 * math.cos(s) + l2s * math.cos(phi) + l3 * math.cos(th)])
+        if np.abs(r).sum() < 1e-13:
+            return z
+        Jm = np.array([[l1 * math.cos(s), -l3 * math.cos(th)], [l1 * math.sin(s), -l3 * math.sin(th)]])
+        z = z - np.linalg.solve(Jm, r)
+    raise ValueError(f"no closed pose with phi = {phi}, tip at {tip_x}")
+
+
+def closed_poses(L1, L2):
+    """The key poses of spec 5.7 [deg] as gaitopt builds them for step
+    lengths L1, L2 (styles::KeyPoses): A and B are the closed four-bar poses
+    with phi = -0.05 rad (tips at -L2) and phi = -0.15 rad (tips at L1);
+    M1, M3 as in the table. At L1 = L2 = 1 they are the table's A and B
+    (which are rounded to 0.01 deg)."""
+    sa, ta = closed_pose(-0.05, -L2, [-0.35, 0.45])
+    sb, tb = closed_pose(-0.15, L1, [0.35, -0.4])
+    return {"A": (sa / DEG, -0.05 / DEG, ta / DEG), "M1": POSES["M1"],
+            "B": (sb / DEG, -0.15 / DEG, tb / DEG), "M3": POSES["M3"]}
+
+
+def fine_differences(s, knots, vals, T, n=100):
+    """gaitopt's guess differences (styles::phase_guess_from_angles): the
+    angle path sampled at n + 1 times, rates and accelerations by central
+    differences over +-T/n (one-sided at the ends), then linearly
+    interpolated at the normalized times s."""
+    tf = np.linspace(0.0, 1.0, n + 1)
+    ang = np.interp(tf, knots, vals)
+    lo, hi = np.maximum(np.arange(n + 1) - 1, 0), np.minimum(np.arange(n + 1) + 1, n)
+    dt = (tf[hi] - tf[lo]) * T
+    rate = (ang[hi] - ang[lo]) / dt
+    acc = (rate[hi] - rate[lo]) / dt
+    return np.interp(s, tf, rate), np.interp(s, tf, acc)
+
+
+def initial_guess(ocp, L1=1.0, L2=1.0, T1=1.0, T3=1.0, poses=None, angle_offsets=None, differences="mesh"):
+    """Spec 5.7 guess on ocp's points. poses: the key poses [deg] (default
+    the spec table's, for L1 = L2 = 1); angle_offsets: per phase a constant
+    (d sigma, d phi, d theta) [rad] added to the angles of every point after
+    the guess is built (rates, accelerations, impulses stay those of the
+    unperturbed angles, as in gaitopt's robustness example); differences:
+    "mesh" (finite differences on ocp's points, np.gradient) or "fine"
+    (gaitopt's: on 101 samples per phase, interpolated onto the points)."""
+    poses = POSES if poses is None else poses
     K = ocp.K
     s = np.linspace(0.0, 1.0, K)
 
@@ -434,13 +509,17 @@ def initial_guess(ocp, L1=1.0, L2=1.0, T1=1.0, T3=1.0):
         return out
 
     Zs = []
-    for (p0, pm, p1), T in (((POSES["A"], POSES["M1"], POSES["B"]), T1),
-                            ((POSES["B"], POSES["M3"], POSES["A"]), T3)):
+    for (p0, pm, p1), T in (((poses["A"], poses["M1"], poses["B"]), T1),
+                            ((poses["B"], poses["M3"], poses["A"]), T3)):
         Z = np.zeros((NZ, K))
         Z[0:3] = path(p0, pm, p1)
-        dt = T / (K - 1)
-        Z[3:6] = np.gradient(Z[0:3], dt, axis=1)
-        Z[6:9] = np.gradient(Z[3:6], dt, axis=1)
+        if differences == "fine":
+            for i in range(3):
+                Z[3 + i], Z[6 + i] = fine_differences(s, [0.0, 0.5, 1.0], [p0[i] * DEG, pm[i] * DEG, p1[i] * DEG], T)
+        else:
+            dt = T / (K - 1)
+            Z[3:6] = np.gradient(Z[0:3], dt, axis=1)
+            Z[6:9] = np.gradient(Z[3:6], dt, axis=1)
         Z[10] = MG
         Zs.append(Z)
     Z1, Z3 = Zs
@@ -452,6 +531,9 @@ def initial_guess(ocp, L1=1.0, L2=1.0, T1=1.0, T3=1.0):
     LF, _ = impact_impulse(q3e, v3e, C_num(q3e, "F"))
     G[ILT:ILT + 2] = [LT[0], max(LT[1], 1.0)]
     G[ILF:ILF + 2] = [LF[0], max(LF[1], 1.0)]
+    if angle_offsets is not None:
+        for Z, off in zip((Z1, Z3), angle_offsets):
+            Z[0:3] += np.asarray(off, dtype=float).reshape(3, 1)
     return ocp.pack(Z1, Z3, G)
 
 
@@ -606,10 +688,88 @@ def solve_sequence(nodes, cost_scale, impulse_friction, max_iter, cold_all, obje
     return rows
 
 
+def robustness(starts_file, N, transcription, cost_scale, impulse_friction, max_iter, poses_kind="closed",
+               seed=None, out=None, differences="mesh"):
+    """The perturbed starts of gaitopt's robustness example (crates/crutch-model/
+    examples/robustness.rs, --emit-starts FILE): each start's guess is the spec
+    5.7 guess built with its L1, L2, T1, T3 (key poses A, B closed for those
+    step lengths, as gaitopt builds them, unless poses_kind == "table"), then
+    the constant angle offsets are added to (sigma, phi, theta) of every point
+    of each phase (rates and accelerations by finite differences of the
+    unperturbed angles: on the mesh points, or with differences == "fine" as
+    gaitopt computes them). Each start is solved cold once on one mesh of N intervals
+    per phase and classified against the unperturbed solve (J0) on the same
+    mesh: default_optimum when |J - J0| / J0 < 1e-4, other_optimum for other
+    successes, failed otherwise. Prints one JSON line per start and a summary
+    line (the keys of the Rust example's --json output)."""
+    with open(starts_file) as fh:
+        starts = json.load(fh)
+    ocp = CrutchOCP(N, cost_scale, impulse_friction, transcription)
+    solver = ca.nlpsol("crutch", "ipopt", ocp.nlp, bench_common.ipopt_opts(None, {"ipopt.max_iter": max_iter}))
+    lines = []
+
+    def emit(rec):
+        text = json.dumps(rec)
+        print(text, flush=True)
+        lines.append(text)
+
+    def solve(L1, L2, T1, T3, offsets):
+        poses = POSES if poses_kind == "table" else closed_poses(L1, L2)
+        w0 = initial_guess(ocp, L1, L2, T1, T3, poses=poses, angle_offsets=offsets, differences=differences)
+        t0 = time.perf_counter()
+        sol = solver(x0=w0, lbx=ocp.lbx, ubx=ocp.ubx, lbg=ocp.lbg, ubg=ocp.ubg)
+        wall = time.perf_counter() - t0
+        st = solver.stats()
+        J = float(ocp.Jfun(sol["x"]))
+        return st["return_status"], bool(st["success"]), J, int(st["iter_count"]), wall
+
+    s0, ok0, J0, it0, wall0 = solve(1.0, 1.0, 1.0, 1.0, None)
+    if not ok0:
+        print(f"warning: the unperturbed solve did not succeed ({s0})", file=sys.stderr)
+    counts = {"default_optimum": 0, "other_optimum": 0, "failed": 0}
+    for st in starts:
+        status, ok, J, it, wall = solve(st["guess_l1_m"], st["guess_l2_m"], st["guess_t1_s"], st["guess_t3_s"],
+                                        st["angle_offsets_rad"])
+        if not ok:
+            cls = "failed"
+        elif abs(J - J0) / abs(J0) < 1e-4:
+            cls = "default_optimum"
+        else:
+            cls = "other_optimum"
+        counts[cls] += 1
+        emit({"start": st["start"], "status": status, "objective": J, "iterations": it, "class": cls,
+              "solve_s": wall})
+    emit({"starts": len(starts), "success": counts["default_optimum"] + counts["other_optimum"],
+          "default_optimum": counts["default_optimum"], "other_optimum": counts["other_optimum"],
+          "failed": counts["failed"], "default_objective": J0, "nodes": N, "transcription": transcription,
+          "seed": seed, "default_status": s0, "default_iterations": it0, "solver": "ipopt",
+          "ipopt_version": bench_common.ipopt_version(), "casadi_version": ca.__version__,
+          "guess_poses": poses_kind, "guess_differences": differences, "max_iter": max_iter, "cost_scale": cost_scale})
+    if out:
+        os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+        with open(out, "w") as fh:
+            fh.write("\n".join(lines) + "\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description="CasADi+IPOPT two-phase swing-through crutch gait (spec section 5)")
-    ap.add_argument("--nodes", default="20,40,80,160",
-                    help="intervals per phase of the continuation, solved in this order (gaitopt's default schedule)")
+    ap.add_argument("--nodes", default=None,
+                    help="intervals per phase of the continuation, solved in this order (gaitopt's default schedule, "
+                         "20,40,80,160); with --starts one mesh (default 10)")
+    ap.add_argument("--starts", metavar="FILE",
+                    help="robustness mode: solve the perturbed starts of FILE (written by gaitopt's robustness "
+                         "example with --emit-starts) cold on one mesh and print JSON lines like that example")
+    ap.add_argument("--transcription", default="hermite-simpson", choices=list(TRANSCRIPTIONS),
+                    help="collocation scheme (trapezoidal only with --starts)")
+    ap.add_argument("--seed", type=int, default=None, help="with --starts: the seed of FILE, copied to the summary")
+    ap.add_argument("--poses", default="closed", choices=["closed", "table"],
+                    help="with --starts: key poses A, B closed four-bar poses for each start's L1, L2 (as gaitopt) "
+                         "or the spec table's (L1 = L2 = 1)")
+    ap.add_argument("--guess-differences", default="mesh", choices=["mesh", "fine"],
+                    help="with --starts: guess rates/accelerations by finite differences on the mesh points "
+                         "(the 5.7 guess of this script) or, as gaitopt, on 101 samples per phase interpolated "
+                         "onto the points")
+    ap.add_argument("--jsonl-out", metavar="FILE", help="with --starts: also write the JSON lines to FILE")
     ap.add_argument("--objective-tolerance", type=float, default=1e-3,
                     help="continuation stops when the relative change of J is below this (0: solve all meshes)")
     ap.add_argument("--cold-nodes", default="10,20,40,80,160", help="meshes of the cold-start series")
@@ -623,11 +783,22 @@ def main():
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "results", "casadi_crutch.json"))
     ap.add_argument("--no-write", action="store_true")
     a = ap.parse_args()
+    if a.starts:
+        if a.nodes is not None and "," in a.nodes:
+            ap.error("--starts solves one mesh: give --nodes N")
+        N = int(a.nodes) if a.nodes is not None else 10
+        with contextlib.redirect_stdout(sys.stderr):       # stdout: the JSON lines only
+            self_check()
+        robustness(a.starts, N, a.transcription, a.cost_scale, not a.no_impulse_friction, a.max_iter, a.poses,
+                   a.seed, a.jsonl_out, a.guess_differences)
+        return
+    if a.transcription != "hermite-simpson":
+        ap.error("--transcription trapezoidal is only supported with --starts")
     print("model vs spec section 2.7 reference values:")
     self_check()
     if a.check:
         return
-    nodes = [int(s) for s in a.nodes.split(",")]
+    nodes = [int(s) for s in (a.nodes or "20,40,80,160").split(",")]
     rows = []
     for series in (["continuation", "cold"] if a.series == "both" else [a.series]):
         print(f"--- {series}")
