@@ -46,6 +46,8 @@ struct Split {
     triangular_solves_s: f64,
     symbolic_s: f64,
     other_s: f64,
+    /// Numeric factorizations of the KKT matrix.
+    factorizations: usize,
 }
 
 impl Split {
@@ -55,6 +57,7 @@ impl Split {
         self.factorization_s += t.factorization;
         self.triangular_solves_s += t.solve;
         self.symbolic_s += t.symbolic;
+        self.factorizations += t.factorizations;
         self.linear_algebra_s += t.factorization + t.solve + t.symbolic;
         self.other_s = self.total_s - self.evaluation_s - self.linear_algebra_s;
     }

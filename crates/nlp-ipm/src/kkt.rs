@@ -65,6 +65,8 @@ pub(crate) struct Kkt {
     pub n_solves: usize,
     /// Columns delayed to a parent front, summed over the factorizations.
     pub n_delayed: usize,
+    /// Largest pivot threshold reached by [`Kkt::increase_quality`].
+    pivot_tolerance_max: f64,
 }
 
 impl Kkt {
@@ -171,6 +173,7 @@ impl Kkt {
             n_factorizations: 0,
             n_solves: 0,
             n_delayed: 0,
+            pivot_tolerance_max: 0.1,
         })
     }
 
@@ -228,6 +231,24 @@ impl Kkt {
             self.have_factor = true;
             FactorOutcome::Ok
         }
+    }
+
+    /// Pivot thresholds: the initial u and its maximum.
+    pub fn set_pivot_tolerance(&mut self, u: f64, u_max: f64) {
+        self.ldl.pivot_tolerance = u;
+        self.pivot_tolerance_max = u_max;
+    }
+
+    /// Raise the pivot threshold u to min(u_max, u^0.75) for this and later
+    /// factorizations (IPOPT's `IncreaseQuality` of its MUMPS interface).
+    /// Returns false when u is at its maximum already.
+    pub fn increase_quality(&mut self) -> bool {
+        let u = self.ldl.pivot_tolerance;
+        if u >= self.pivot_tolerance_max {
+            return false;
+        }
+        self.ldl.pivot_tolerance = u.powf(0.75).min(self.pivot_tolerance_max);
+        true
     }
 
     /// Solve in place with the current factor (rhs length `dim`).

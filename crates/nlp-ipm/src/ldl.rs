@@ -80,6 +80,9 @@ pub(crate) struct MultifrontalLdl {
     pub zero_tolerance: f64,
     /// Largest |entry| of each row of the matrix being factorized.
     colscale: Vec<f64>,
+    /// Symmetric scaling S of the last factorization, and the scaled values.
+    scale: Vec<f64>,
+    scaled: Vec<f64>,
     /// Number of delayed columns in the last factorization (statistics).
     pub delayed: usize,
     /// Smallest and largest |pivot| of the last factorization.
@@ -151,12 +154,12 @@ impl MultifrontalLdl {
             fronts: (0..ns).map(|_| FrontFactor::default()).collect(),
             pending: (0..ns).map(|_| None).collect(),
             pos: vec![usize::MAX; dim],
-            pivot_tolerance: std::env::var("NLP_IPM_PIVTOL")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(1e-6),
+            pivot_tolerance: 1e-6,
             zero_tolerance: 1e-14,
             colscale: vec![0.0; dim],
+            scale: vec![1.0; dim],
+            scaled: Vec::new(),
+
             delayed: 0,
             min_pivot: 0.0,
             max_pivot: 0.0,
@@ -166,6 +169,16 @@ impl MultifrontalLdl {
     /// Numeric factorization of the matrix whose upper-triangle values are
     /// `vals` (in the pattern given to [`Self::new`]). Returns the inertia.
     pub fn factor(&mut self, vals: &[f64]) -> Inertia {
+        self.equilibrate(vals);
+        let mut sv = std::mem::take(&mut self.scaled);
+        sv.clear();
+        sv.extend_from_slice(vals);
+        for (j, entries) in self.col_entries.iter().enumerate() {
+            for &(i, k) in entries {
+                sv[k] *= self.scale[i] * self.scale[j];
+            }
+        }
+        let vals: &[f64] = &sv;
         self.colscale.iter_mut().for_each(|v| *v = 0.0);
         for (j, entries) in self.col_entries.iter().enumerate() {
             for &(i, k) in entries {
@@ -241,6 +254,12 @@ impl MultifrontalLdl {
             for &g in &idx {
                 self.pos[g] = usize::MAX;
             }
+            if inertia.zero > 0 {
+                // The matrix is singular; the caller does not use the factor.
+                self.fronts[s].rows = idx;
+                self.scaled = sv;
+                return inertia;
+            }
             self.delayed += nfs - npiv;
             // Contribution block: rows/columns npiv.. of the updated front.
             let nc = nf - npiv;
@@ -263,12 +282,17 @@ impl MultifrontalLdl {
         if !self.min_pivot.is_finite() {
             self.min_pivot = 0.0;
         }
+        self.scaled = sv;
         inertia
     }
 
     /// Solve A x = b in place (b and x in the permuted order of the pattern).
     pub fn solve_in_place(&mut self, x: &mut [f64]) {
         debug_assert_eq!(x.len(), self.dim);
+        // (S A S)(S⁻¹ x) = S b.
+        for (v, s) in x.iter_mut().zip(&self.scale) {
+            *v *= s;
+        }
         // Forward: L y = b.
         for fr in &self.fronts {
             let nf = fr.rows.len();
@@ -312,6 +336,36 @@ impl MultifrontalLdl {
                 x[fr.rows[p]] -= acc;
             }
         }
+        for (v, s) in x.iter_mut().zip(&self.scale) {
+            *v *= s;
+        }
+    }
+
+    /// Symmetric equilibration S = diag(s) by Ruiz's iteration
+    /// s_i ← s_i / √(max_j |s_i a_ij s_j|), so that every row of S A S has
+    /// its largest entry near 1 and the pivot tests compare like with like
+    /// (the KKT rows of barrier terms reach 10⁸ and more).
+    fn equilibrate(&mut self, vals: &[f64]) {
+        const SWEEPS: usize = 3;
+        self.scale.iter_mut().for_each(|v| *v = 1.0);
+
+        let mut rmax = std::mem::take(&mut self.colscale);
+        for _ in 0..SWEEPS {
+            rmax.iter_mut().for_each(|v| *v = 0.0);
+            for (j, entries) in self.col_entries.iter().enumerate() {
+                for &(i, k) in entries {
+                    let a = (vals[k] * self.scale[i] * self.scale[j]).abs();
+                    rmax[i] = rmax[i].max(a);
+                    rmax[j] = rmax[j].max(a);
+                }
+            }
+            for (s, &r) in self.scale.iter_mut().zip(rmax.iter()) {
+                if r > 0.0 && r.is_finite() {
+                    *s /= r.sqrt();
+                }
+            }
+        }
+        self.colscale = rmax;
     }
 }
 
@@ -385,6 +439,11 @@ fn partial_factor(
                 let ajj = f[at(j, j)].abs();
                 let (gj, _) = colmax(f, j, p, [j, usize::MAX]);
                 if !zero.is_zero(ajj, idx[j]) && ajj >= u * gj {
+                    chosen = Some((j, None));
+                    break;
+                }
+                // A column that is zero now stays zero: a zero pivot, not a delay.
+                if zero.is_zero(ajj.max(gj), idx[j]) {
                     chosen = Some((j, None));
                     break;
                 }

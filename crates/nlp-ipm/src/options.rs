@@ -126,9 +126,15 @@ pub struct Options {
     /// singular in the two previous steps, starting at IC-2's δ_c instead
     /// (re-tested every 8th step). The trial sequence and the steps are the
     /// same as without it; only the factorization that would report the
-    /// singularity is saved. No IPOPT equivalent (MUMPS's pivoting rarely
-    /// meets such singular first trials).
+    /// singularity is saved. No IPOPT equivalent.
     pub predict_singular_first_trial: bool,
+    /// Threshold u of the pivot tests of the sparse LDLᵀ (IPOPT
+    /// `mumps_pivtol`): a 1×1 pivot must satisfy |a_jj| ≥ u · max_i |a_ij|.
+    /// Smaller keeps more of the fill-reducing order, larger is more stable.
+    pub pivot_tolerance: f64,
+    /// Largest u reached when a step's iterative refinement fails and the
+    /// factorization is repeated with u ← min(u^0.75, this) (`mumps_pivtolmax`).
+    pub pivot_tolerance_max: f64,
     /// Keep the per-iteration history in the result.
     pub record_history: bool,
 }
@@ -183,6 +189,8 @@ impl Default for Options {
             min_refinement_steps: 1,
             perturb_always_cd: false,
             predict_singular_first_trial: true,
+            pivot_tolerance: 1e-6,
+            pivot_tolerance_max: 0.1,
             record_history: false,
         }
     }

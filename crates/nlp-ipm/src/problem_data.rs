@@ -462,6 +462,20 @@ fn validate_options(o: &Options) -> Result<(), ProblemError> {
     frac("slack_bound_frac", o.slack_bound_frac)?;
     frac("warm_start_bound_frac", o.warm_start_bound_frac)?;
     frac("warm_start_slack_bound_frac", o.warm_start_slack_bound_frac)?;
+    if !(o.pivot_tolerance > 0.0 && o.pivot_tolerance < 1.0) {
+        return Err(ProblemError::InvalidOption {
+            name: "pivot_tolerance",
+            value: format!("{}", o.pivot_tolerance),
+            expected: "a number in (0, 1)",
+        });
+    }
+    if !(o.pivot_tolerance_max >= o.pivot_tolerance && o.pivot_tolerance_max < 1.0) {
+        return Err(ProblemError::InvalidOption {
+            name: "pivot_tolerance_max",
+            value: format!("{}", o.pivot_tolerance_max),
+            expected: "a number in [pivot_tolerance, 1)",
+        });
+    }
     if !(o.tau_min > 0.0 && o.tau_min < 1.0) {
         return Err(ProblemError::InvalidOption {
             name: "tau_min",

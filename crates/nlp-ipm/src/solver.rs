@@ -304,13 +304,14 @@ pub(crate) struct Core {
 impl Core {
     pub fn new(nlp: &dyn InnerNlp, opts: Options, is_resto: bool) -> Result<Self, String> {
         let lay = Layout::new(nlp);
-        let kkt = Kkt::new(
+        let mut kkt = Kkt::new(
             lay.n,
             &lay.ineq,
             lay.m,
             nlp.hess_structure(),
             nlp.jac_structure(),
         )?;
+        kkt.set_pivot_tolerance(opts.pivot_tolerance, opts.pivot_tolerance_max);
         let (n, nw, m) = (lay.n, lay.nw, lay.m);
         let nj = nlp.jac_structure().len();
         let nh = nlp.hess_structure().len();
@@ -607,6 +608,11 @@ impl Core {
                     let ratio = self.solve_with_refinement();
                     if (ratio.is_nan() || ratio > RESIDUAL_RATIO_SINGULAR) && bad_refinement < 6 {
                         bad_refinement += 1;
+                        // As IPOPT: a more stable pivot sequence first, then
+                        // treat the matrix as singular.
+                        if self.kkt.increase_quality() {
+                            continue;
+                        }
                         self.pert.singular()
                     } else {
                         break;
