@@ -1,8 +1,9 @@
 //! # crutch-model
 //!
 //! gaitopt's plugin for predictive simulation of swing-through crutch gait
-//! (KAFO user, two forearm crutches), following the model specification
-//! `specs/crutch-model.md`: a 5-DoF planar three-segment model (arms +
+//! (KAFO user, two forearm crutches), following the model documented in
+//! the repository's `docs/crutch-model.md` (cited as "spec §N" in this
+//! crate's documentation): a 5-DoF planar three-segment model (arms +
 //! crutches, trunk, legs + KAFOs), a passive hip (Riener & Edrich 1999),
 //! perfectly inelastic impacts with release of the old contact, and gait
 //! styles that turn the model into an `ocp_core::Problem`.

@@ -116,7 +116,7 @@ pub struct StyleOptions {
     /// gait problem (the parameters without δ), to start it from. This is
     /// how the reference implementation found the four-phase cycle; nlp-ipm
     /// does not yet solve this stage from the key-pose guess (the
-    /// `four_phase_study` example's `GAPFIRST=1`).
+    /// research crate's `four_phase_study` binary, `GAPFIRST=1`).
     pub minimize_touchdown_gap: bool,
     /// Two-phase style, contact-implicit: if set, the swinging contact of
     /// each single support (crutch tips in stance, feet in swing) may touch

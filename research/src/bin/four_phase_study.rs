@@ -1,7 +1,7 @@
-//! The four-phase (double-support) study of the crate README (not a test):
+//! The four-phase (double-support) study of `docs/studies/four-phase.md` (not a test):
 //!
 //! ```sh
-//! cargo run --release -p crutch-model --example four_phase_study -- [N] [STEPS] [T_DS_MAX] [TAU_MAX] [T_SS_MAX]
+//! cargo run --release -p gaitopt-research --bin four_phase_study -- [N] [STEPS] [T_DS_MAX] [TAU_MAX] [T_SS_MAX]
 //! ```
 //!
 //! 1. The keep-both admissible approach cone (`impact::keep_both_cone`) at

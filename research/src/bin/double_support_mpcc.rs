@@ -2,7 +2,7 @@
 //! The contact-implicit two-phase statement (not a test):
 //!
 //! ```sh
-//! cargo run --release -p crutch-model --example double_support_mpcc -- [N] [EPS_LIST] [SEED]
+//! cargo run --release -p gaitopt-research --bin double_support_mpcc -- [N] [EPS_LIST] [SEED]
 //! ```
 //!
 //! `N` intervals per phase (20; 0: the default run's mesh continuation
