@@ -102,6 +102,16 @@ impl CommonArgs {
             None => RunConfig::default(),
         };
         if let Some(n) = self.nodes {
+            if !(2..=crate::config::MAX_INTERVALS).contains(&n) {
+                return Err(ConfigError::Invalid {
+                    field: "--nodes".into(),
+                    value: n.to_string(),
+                    expected: format!(
+                        "2 to {} mesh intervals per phase",
+                        crate::config::MAX_INTERVALS
+                    ),
+                });
+            }
             c.mesh.fixed_intervals = Some(n);
             if n < c.mesh.initial_intervals {
                 c.mesh.initial_intervals = n;
@@ -117,11 +127,34 @@ impl CommonArgs {
             c.gait.formulation = f;
         }
         if let Some(o) = &self.out {
+            if o.as_os_str().is_empty() {
+                return Err(ConfigError::Invalid {
+                    field: "--out".into(),
+                    value: "\"\"".into(),
+                    expected: "a directory name (\".\" for the working directory)".into(),
+                });
+            }
             c.output.dir = o.clone();
         }
         c.validate()?;
+        c.check_input_files()?;
         Ok(c)
     }
+}
+
+/// Checks, before any solve, that the output directory can be created and
+/// written (a probe file is created and removed), so a bad `--out` or
+/// `output.dir` does not cost a whole solve or sweep.
+pub fn check_output_dir(dir: &Path) -> Result<(), ConfigError> {
+    let bad = |e: std::io::Error| ConfigError::Invalid {
+        field: "--out / output.dir".into(),
+        value: format!("\"{}\"", dir.display()),
+        expected: format!("a directory that can be created and written ({e})"),
+    };
+    std::fs::create_dir_all(dir).map_err(bad)?;
+    let probe = dir.join(format!(".crutch-model-write-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(bad)?;
+    std::fs::remove_file(&probe).map_err(bad)
 }
 
 /// Exit status: solved and every post-check passed.
@@ -250,6 +283,15 @@ pub fn run_single(cfg: &RunConfig) -> (u8, Summary) {
     };
     let res = match solve_default(&cfg.model, cfg, None) {
         Ok(r) => r,
+        Err(e @ (GaitError::Param(_) | GaitError::Settings { .. })) => {
+            // found while building the problem, before any solve: a
+            // configuration error; the previous outputs stay untouched
+            eprintln!("error: invalid configuration: {e}");
+            return (
+                EXIT_BAD_CONFIG,
+                failed_summary("InvalidConfig", &e.to_string(), cfg),
+            );
+        }
         Err(e) => {
             let status = match &e {
                 GaitError::Param(_) | GaitError::Settings { .. } => "InvalidConfig",
@@ -368,15 +410,22 @@ impl PointSolver for GaitPointSolver {
 }
 
 /// Runs a sweep and writes `sweep.csv`, `sweep.svg` and `sweep.json` to
-/// `cfg.output.dir`. Returns the exit status: [`EXIT_OK`] if the sweep ran
-/// (whatever the points' statuses), [`EXIT_BAD_CONFIG`] for a bad parameter,
-/// [`EXIT_OUTPUT_FAILED`] if a file could not be written.
+/// `cfg.output.dir`. Returns the exit status: [`EXIT_OK`] if at least one
+/// point converged, [`EXIT_SOLVE_FAILED`] if none did, [`EXIT_BAD_CONFIG`]
+/// for a bad parameter or grid (before any solve), [`EXIT_OUTPUT_FAILED`]
+/// if a file could not be written.
 pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
+    let total = match crate::sweep::check_grid(&args.params) {
+        Ok(n) => n,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_BAD_CONFIG;
+        }
+    };
     let mut base = cfg.clone();
     if !args.verbose {
         base.solver.print_level = 0;
     }
-    let total: usize = args.params.iter().map(|p| p.count).product();
     println!(
         "crutch-model sweep: {} points over {}",
         total,
@@ -458,6 +507,10 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
     );
     let failed = rows.iter().filter(|r| !r.success).count();
     println!("{} of {} points converged", rows.len() - failed, rows.len());
+    if code == EXIT_OK && failed == rows.len() {
+        eprintln!("error: no point of the sweep converged");
+        code = EXIT_SOLVE_FAILED;
+    }
     code
 }
 
@@ -477,6 +530,10 @@ pub fn execute(cli: Cli) -> ExitCode {
     if cli.print_config {
         print!("{}", cfg.to_annotated_toml());
         return ExitCode::from(EXIT_OK);
+    }
+    if let Err(e) = check_output_dir(&cfg.output.dir) {
+        eprintln!("error: {e}");
+        return ExitCode::from(EXIT_BAD_CONFIG);
     }
     let code = match &cli.command {
         None => run_single(&cfg).0,

@@ -752,7 +752,7 @@ pub const KEY_DOCS: &[KeyDoc] = &[
     opt(
         "gait.reference_guess",
         "-",
-        "four-phase: start from this solution file of benches/casadi_four_phase.py (path from the working directory) instead of the two-phase optimum",
+        "four-phase: start from this solution file of benches/casadi_four_phase.py (a relative path is relative to the config file's directory) instead of the two-phase optimum",
         "\"benches/results/casadi_four_phase_solution_gap-td-cold_moment-step_fe_N10x5_refined_N80x20.json\"",
     ),
     opt(
@@ -919,7 +919,11 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "1",
         "warm starts: push from the bounds (absolute and fraction, variables and slacks) and smallest bound multiplier (IPOPT's warm_start_*_push; 1e-3)",
     ),
-    k("output.dir", "path", "output directory (--out)"),
+    k(
+        "output.dir",
+        "path",
+        "output directory (--out; in a config file relative to the file's directory)",
+    ),
     k(
         "output.stick_frames",
         "1",
@@ -966,30 +970,110 @@ fn invalid(field: &str, value: impl ToString, expected: impl ToString) -> Config
     }
 }
 
+/// Largest number of mesh intervals per phase (`--nodes`, `mesh.*_intervals`):
+/// the default run converges at 160; 2000 already takes minutes per solve.
+pub const MAX_INTERVALS: usize = 2000;
+/// Largest number of stick figures (`output.stick_frames`); more pile up
+/// into an unreadable figure.
+pub const MAX_STICK_FRAMES: usize = 200;
+/// Largest resampling density (`output.resample_points_per_phase`).
+pub const MAX_RESAMPLE_POINTS: usize = 10_000;
+
+/// serde reads a `[f64; 2]` from the first two elements of a longer array
+/// and ignores the rest, so the length of every `[gait.bounds]` entry is
+/// checked on the TOML tree.
+fn check_bound_lengths(tree: &toml::Value) -> Result<(), ConfigError> {
+    let Some(bounds) = tree
+        .get("gait")
+        .and_then(|g| g.get("bounds"))
+        .and_then(|b| b.as_table())
+    else {
+        return Ok(());
+    };
+    for (key, v) in bounds {
+        if let Some(a) = v.as_array()
+            && a.len() != 2
+        {
+            return Err(invalid(
+                &format!("gait.bounds.{key}"),
+                v.to_string(),
+                format!("a pair [lower, upper] of 2 numbers, not {}", a.len()),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl RunConfig {
     /// Parses TOML text (unknown keys are an error) and validates it.
     pub fn from_toml_str(s: &str) -> Result<Self, ConfigError> {
-        let c: RunConfig = toml::from_str(s).map_err(|e| ConfigError::Parse {
+        let parse_error = |e: toml::de::Error| ConfigError::Parse {
             origin: None,
             message: e.to_string(),
-        })?;
+        };
+        // the lengths first: serde's own message for a short array does not
+        // give the key's full path
+        check_bound_lengths(&toml::from_str::<toml::Value>(s).map_err(parse_error)?)?;
+        let c: RunConfig = toml::from_str(s).map_err(parse_error)?;
         c.validate()?;
         Ok(c)
     }
 
-    /// Reads, parses and validates a TOML file.
+    /// Reads, parses and validates a TOML file. Relative paths in it
+    /// (`gait.reference_guess`, `output.dir`) are taken relative to the
+    /// file's directory, so a config runs the same from any working
+    /// directory.
     pub fn from_file(path: &Path) -> Result<Self, ConfigError> {
         let s = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::from_toml_str(&s).map_err(|e| match e {
+        let mut c = Self::from_toml_str(&s).map_err(|e| match e {
             ConfigError::Parse { message, .. } => ConfigError::Parse {
                 origin: Some(path.to_path_buf()),
                 message,
             },
             other => other,
-        })
+        })?;
+        let base = path.parent().unwrap_or(Path::new(""));
+        if let Some(g) = &c.gait.reference_guess
+            && Path::new(g).is_relative()
+        {
+            c.gait.reference_guess = Some(base.join(g).to_string_lossy().into_owned());
+        }
+        // only a directory the file names; the default stays relative to the
+        // working directory
+        let names_dir = toml::from_str::<toml::Value>(&s)
+            .ok()
+            .is_some_and(|t| t.get("output").and_then(|o| o.get("dir")).is_some());
+        if names_dir && c.output.dir.is_relative() {
+            c.output.dir = base.join(&c.output.dir);
+        }
+        Ok(c)
+    }
+
+    /// Checks the input files the configuration names, before any solve:
+    /// `gait.reference_guess` must be a readable JSON file (whether it fits
+    /// the problem is checked when the problem is built, also before
+    /// solving).
+    pub fn check_input_files(&self) -> Result<(), ConfigError> {
+        if let Some(path) = &self.gait.reference_guess {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                invalid(
+                    "gait.reference_guess",
+                    format!("\"{path}\""),
+                    format!("a readable solution file ({e})"),
+                )
+            })?;
+            serde_json::from_str::<serde_json::Value>(&text).map_err(|e| {
+                invalid(
+                    "gait.reference_guess",
+                    format!("\"{path}\""),
+                    format!("a JSON solution file of benches/casadi_four_phase.py ({e})"),
+                )
+            })?;
+        }
+        Ok(())
     }
 
     /// Checks every value; the error names the key by its dotted path.
@@ -1094,6 +1178,18 @@ impl RunConfig {
             }
         }
         let m = &self.mesh;
+        for (name, n) in [
+            ("mesh.initial_intervals", m.initial_intervals),
+            ("mesh.max_intervals", m.max_intervals),
+        ] {
+            if n > MAX_INTERVALS {
+                return Err(invalid(
+                    name,
+                    n,
+                    format!("at most {MAX_INTERVALS} intervals per phase"),
+                ));
+            }
+        }
         if m.initial_intervals < 2 {
             return Err(invalid(
                 "mesh.initial_intervals",
@@ -1130,12 +1226,12 @@ impl RunConfig {
             ));
         }
         if let Some(n) = m.fixed_intervals
-            && n < 2
+            && !(2..=MAX_INTERVALS).contains(&n)
         {
             return Err(invalid(
                 "mesh.fixed_intervals",
                 n,
-                "at least 2 intervals per phase",
+                format!("2 to {MAX_INTERVALS} intervals per phase"),
             ));
         }
         let s = &self.solver;
@@ -1154,18 +1250,25 @@ impl RunConfig {
             return Err(invalid("solver.max_iter", 0, "at least 1 iteration"));
         }
         let o = &self.output;
-        if o.stick_frames < 2 {
+        if o.dir.as_os_str().is_empty() {
+            return Err(invalid(
+                "output.dir",
+                "\"\"",
+                "a directory name (use \".\" for the working directory)",
+            ));
+        }
+        if !(2..=MAX_STICK_FRAMES).contains(&o.stick_frames) {
             return Err(invalid(
                 "output.stick_frames",
                 o.stick_frames,
-                "at least 2 frames",
+                format!("2 to {MAX_STICK_FRAMES} frames"),
             ));
         }
-        if o.resample_points_per_phase < 2 {
+        if !(2..=MAX_RESAMPLE_POINTS).contains(&o.resample_points_per_phase) {
             return Err(invalid(
                 "output.resample_points_per_phase",
                 o.resample_points_per_phase,
-                "at least 2 points per phase",
+                format!("2 to {MAX_RESAMPLE_POINTS} points per phase"),
             ));
         }
         Ok(())

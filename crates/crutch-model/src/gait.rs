@@ -506,7 +506,15 @@ pub fn solve_default(
             field: "gait.reference_guess",
             reason: format!("cannot read {path}: {e}"),
         })?;
-        gp.guess = crate::styles::four_phase::guess_from_reference_json(&gp, &text)?;
+        // a reference that does not fit the problem is a configuration error,
+        // found before any solve
+        gp.guess =
+            crate::styles::four_phase::guess_from_reference_json(&gp, &text).map_err(|e| {
+                GaitError::Settings {
+                    field: "gait.reference_guess",
+                    reason: format!("{path}: {e}"),
+                }
+            })?;
         let mut s = settings.clone();
         s.nlp.mu_init = settings.warm_start_mu_init;
         return solve_gait_from(gp, &s, None);

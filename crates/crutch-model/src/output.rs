@@ -374,13 +374,65 @@ pub fn cycle_samples(
     out
 }
 
-/// Writes a JSON file (pretty-printed).
+/// Writes a JSON file (pretty-printed), atomically ([`write_atomically`]).
 pub fn write_json<T: Serialize>(value: &T, path: &Path) -> Result<(), OutputError> {
     let s = serde_json::to_string_pretty(value).map_err(|e| OutputError::Json {
         what: path.display().to_string(),
         message: e.to_string(),
     })?;
-    std::fs::write(path, s).map_err(io_err(path))
+    write_atomically(path, |tmp| std::fs::write(tmp, &s).map_err(io_err(tmp)))
+}
+
+/// The temporary name a file is written under before it replaces `path`:
+/// a hidden file in the same directory (so the rename does not cross file
+/// systems), unique per process.
+pub fn temp_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+}
+
+/// Writes `path` by letting `write` fill a temporary file beside it and
+/// renaming that over `path`: readers see the old file or the new one,
+/// never a partial one. On failure the temporary file is removed and `path`
+/// is left as it was.
+pub fn write_atomically<E: From<OutputError>>(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<(), E>,
+) -> Result<(), E> {
+    let tmp = temp_path(path);
+    match write(&tmp) {
+        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| {
+            std::fs::remove_file(&tmp).ok();
+            E::from(io_err(path)(e))
+        }),
+        Err(e) => {
+            std::fs::remove_file(&tmp).ok();
+            Err(e)
+        }
+    }
+}
+
+/// The files [`write_all`] may write, in the order it writes them.
+pub const RUN_FILES: [&str; 5] = [
+    "summary.json",
+    "solution.json",
+    "trajectories.csv",
+    "trajectories.svg",
+    "stick_figures.svg",
+];
+
+/// Writes serialised JSON (or reports why it could not be serialised).
+fn json_text(text: &serde_json::Result<String>, what: &str, tmp: &Path) -> Result<(), OutputError> {
+    match text {
+        Ok(t) => std::fs::write(tmp, t).map_err(io_err(tmp)),
+        Err(e) => Err(OutputError::Json {
+            what: what.to_string(),
+            message: e.to_string(),
+        }),
+    }
 }
 
 /// Writes every output of a run to `dir` (created if needed): always
@@ -388,6 +440,11 @@ pub fn write_json<T: Serialize>(value: &T, path: &Path) -> Result<(), OutputErro
 /// given, `trajectories.csv`, `trajectories.svg` and `stick_figures.svg`.
 /// Returns the files written. A failure in one file does not stop the
 /// others; the first error is returned after all were attempted.
+///
+/// Every file is first written under a temporary name; only then are they
+/// renamed into place, and the files of [`RUN_FILES`] that this run did not
+/// write (a previous run's solution beside a failed run's summary) are
+/// removed, so the directory holds the outputs of one run only.
 pub fn write_all(
     dir: &Path,
     summary: &Summary,
@@ -397,28 +454,41 @@ pub fn write_all(
     stick_frames: usize,
 ) -> Result<Vec<PathBuf>, OutputError> {
     std::fs::create_dir_all(dir).map_err(io_err(dir))?;
-    let mut written = Vec::new();
+    let mut staged: Vec<PathBuf> = Vec::new();
     let mut first_err: Option<OutputError> = None;
-    let mut record = |path: PathBuf, r: Result<(), OutputError>| match r {
-        Ok(()) => written.push(path),
-        Err(e) => {
-            if first_err.is_none() {
-                first_err = Some(e);
+    // writes `name` under its temporary name; records it for the rename
+    let mut stage = |name: &str, write: &dyn Fn(&Path) -> Result<(), OutputError>| {
+        let path = dir.join(name);
+        let tmp = temp_path(&path);
+        match write(&tmp) {
+            Ok(()) => staged.push(path),
+            Err(e) => {
+                std::fs::remove_file(&tmp).ok();
+                if first_err.is_none() {
+                    first_err = Some(e);
+                }
             }
         }
     };
-    let p = dir.join("summary.json");
-    record(p.clone(), write_json(summary, &p));
+    let summary_text = serde_json::to_string_pretty(summary);
+    stage("summary.json", &|tmp| {
+        json_text(&summary_text, "summary.json", tmp)
+    });
     if let Some(sol) = solution {
-        let p = dir.join("solution.json");
-        record(p.clone(), write_json(sol, &p));
+        let text = serde_json::to_string_pretty(sol);
+        stage("solution.json", &|tmp| {
+            json_text(&text, "solution.json", tmp)
+        });
     }
     if let Some(c) = samples {
         match c.validate() {
-            Err(e) => record(dir.join("trajectories.csv"), Err(e.into())),
+            Err(e) => {
+                if first_err.is_none() {
+                    first_err = Some(e.into());
+                }
+            }
             Ok(()) => {
-                let p = dir.join("trajectories.csv");
-                record(p.clone(), write_trajectories_csv(c, &p));
+                stage("trajectories.csv", &|tmp| write_trajectories_csv(c, tmp));
                 let title = format!(
                     "{} {} gait cycle: stride {:.2} m, cycle {:.2} s, J = {:.1} ({})",
                     summary.style,
@@ -428,15 +498,32 @@ pub fn write_all(
                     summary.objective,
                     summary.status
                 );
-                let p = dir.join("trajectories.svg");
-                record(
-                    p.clone(),
-                    plot_panels(&trajectory_figure(c, &title), &p).map_err(Into::into),
-                );
-                let p = dir.join("stick_figures.svg");
-                let data = stick_figure_data(c, model, stick_frames, &title);
-                record(p.clone(), plot_stick_figures(&data, &p).map_err(Into::into));
+                stage("trajectories.svg", &|tmp| {
+                    plot_panels(&trajectory_figure(c, &title), tmp).map_err(Into::into)
+                });
+                stage("stick_figures.svg", &|tmp| {
+                    let data = stick_figure_data(c, model, stick_frames, &title);
+                    plot_stick_figures(&data, tmp).map_err(Into::into)
+                });
             }
+        }
+    }
+    let mut written = Vec::new();
+    for path in staged {
+        match std::fs::rename(temp_path(&path), &path) {
+            Ok(()) => written.push(path),
+            Err(e) => {
+                std::fs::remove_file(temp_path(&path)).ok();
+                if first_err.is_none() {
+                    first_err = Some(io_err(&path)(e));
+                }
+            }
+        }
+    }
+    for name in RUN_FILES {
+        let path = dir.join(name);
+        if !written.contains(&path) && path.exists() {
+            std::fs::remove_file(&path).ok();
         }
     }
     match first_err {
@@ -533,6 +620,33 @@ mod tests {
             serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
                 .unwrap();
         assert_eq!(s["style"], "two-phase");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// A run that writes only a summary (a failed solve) removes the files
+    /// of a previous run, so the directory never mixes two runs.
+    #[test]
+    fn a_summary_only_run_removes_the_previous_runs_files() {
+        let model = CrutchModel::new(&CrutchParameters::default()).unwrap();
+        let c = cycle(&model);
+        let dir = std::env::temp_dir().join(format!("crutch_out_stale_{}", std::process::id()));
+        let summary = crate::summary::tests_support::example();
+        let sol = serde_json::json!({ "phases": [] });
+        let all = write_all(&dir, &summary, Some(&sol), Some(&c), &model, 10).unwrap();
+        assert_eq!(all.len(), RUN_FILES.len());
+        let only = write_all(&dir, &summary, None, None, &model, 10).unwrap();
+        assert_eq!(only, vec![dir.join("summary.json")]);
+        for f in &RUN_FILES[1..] {
+            assert!(
+                !dir.join(f).exists(),
+                "stale {f} left beside the new summary"
+            );
+        }
+        let names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, vec!["summary.json".to_string()]);
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -197,6 +197,23 @@ pub struct Derived {
     pub g: f64,
 }
 
+/// Plausible body mass [kg] of the subject.
+pub const BODY_MASS_KG: (f64, f64) = (20.0, 300.0);
+/// Plausible body height [m] of the subject.
+pub const HEIGHT_M: (f64, f64) = (1.0, 2.5);
+/// Anthropometric ranges of the landmark heights, as fractions of the body
+/// height, around Winter's values (0.818, 0.530, 0.485, 0.039).
+pub const SHOULDER_FRAC: (f64, f64) = (0.70, 0.90);
+/// See [`SHOULDER_FRAC`].
+pub const HIP_FRAC: (f64, f64) = (0.40, 0.65);
+/// See [`SHOULDER_FRAC`].
+pub const WRIST_FRAC: (f64, f64) = (0.35, 0.60);
+/// See [`SHOULDER_FRAC`].
+pub const ANKLE_FRAC: (f64, f64) = (0.01, 0.10);
+/// Knee flexion range [deg] (0 = straight; the knee cannot hyperextend far
+/// nor flex past about 140°).
+pub const KNEE_ANGLE_DEG: (f64, f64) = (0.0, 140.0);
+
 fn check(
     ok: bool,
     field: &'static str,
@@ -219,17 +236,57 @@ impl CrutchParameters {
     /// naming the field, its value and the expectation.
     pub fn validate(&self) -> Result<(), ParamError> {
         let p = self;
+        // Plausible adult human ranges: outside them the Winter fractions do
+        // not apply and the solver fails with messages that do not name the
+        // cause.
         check(
-            p.body_mass_kg > 0.0,
+            (BODY_MASS_KG.0..=BODY_MASS_KG.1).contains(&p.body_mass_kg),
             "body_mass_kg",
             p.body_mass_kg,
-            "a positive mass in kg",
+            "a body mass of a person, 20 to 300 kg",
         )?;
         check(
-            p.height_m > 0.0,
+            (HEIGHT_M.0..=HEIGHT_M.1).contains(&p.height_m),
             "height_m",
             p.height_m,
-            "a positive height in m",
+            "a body height of a person, 1.0 to 2.5 m",
+        )?;
+        // Each landmark is checked against its own anthropometric range
+        // first, so a wrong value is blamed on its own key rather than on
+        // the neighbour it is compared with below.
+        for (f, v, (lo, hi), expected) in [
+            (
+                "shoulder_height_frac",
+                p.shoulder_height_frac,
+                SHOULDER_FRAC,
+                "a shoulder height of 0.70 to 0.90 of the body height (Winter: 0.818)",
+            ),
+            (
+                "hip_height_frac",
+                p.hip_height_frac,
+                HIP_FRAC,
+                "a hip height of 0.40 to 0.65 of the body height (Winter: 0.530)",
+            ),
+            (
+                "wrist_height_frac",
+                p.wrist_height_frac,
+                WRIST_FRAC,
+                "a wrist height of 0.35 to 0.60 of the body height (Winter: 0.485)",
+            ),
+            (
+                "ankle_height_frac",
+                p.ankle_height_frac,
+                ANKLE_FRAC,
+                "an ankle height of 0.01 to 0.10 of the body height (Winter: 0.039)",
+            ),
+        ] {
+            check((lo..=hi).contains(&v), f, v, expected)?;
+        }
+        check(
+            (KNEE_ANGLE_DEG.0..=KNEE_ANGLE_DEG.1).contains(&p.knee_angle_deg),
+            "knee_angle_deg",
+            p.knee_angle_deg,
+            "a knee flexion of the locked orthosis within the knee's range, 0 to 140 deg",
         )?;
         let frac = "a fraction in (0, 1)";
         for (f, v) in [
@@ -318,7 +375,6 @@ impl CrutchParameters {
             ("hip_k2", p.hip_k2),
             ("hip_b2", p.hip_b2),
             ("hip_c", p.hip_c),
-            ("knee_angle_deg", p.knee_angle_deg),
         ] {
             check(true, f, v, "a finite number")?;
         }

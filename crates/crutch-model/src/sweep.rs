@@ -18,7 +18,6 @@
 //! Outputs: [`write_csv`] (`sweep.csv`) and [`plot`] (`sweep.svg`:
 //! objective, stride and speed against the first parameter, one curve per chain).
 
-use std::io::Write;
 use std::path::Path;
 use std::str::FromStr;
 
@@ -27,7 +26,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{ConfigError, RunConfig};
-use crate::plots::{Panel, PanelFigure, PlotError, Series, plot_panels};
+use crate::plots::{Panel, PanelFigure, PlotError, Series, VerticalMarker, plot_panels};
 use crate::summary::Summary;
 
 /// One swept parameter: `NAME=START:STOP:COUNT` (COUNT evenly spaced values
@@ -84,12 +83,32 @@ impl FromStr for ParamRange {
         };
         let start = num(parts[0], "START")?;
         let stop = num(parts[1], "STOP")?;
-        let count: usize = parts[2]
-            .trim()
-            .parse()
-            .map_err(|_| err(&format!("COUNT `{}` is not a positive integer", parts[2])))?;
+        let count_text = parts[2].trim();
+        let count: usize = match count_text.parse() {
+            Ok(c) => c,
+            // an integer too large for usize, or written as 1e11
+            Err(_)
+                if count_text
+                    .parse::<f64>()
+                    .is_ok_and(|c| c > MAX_SWEEP_POINTS as f64) =>
+            {
+                return Err(err(&format!(
+                    "COUNT {count_text} is more than the {MAX_SWEEP_POINTS} points a sweep may have"
+                )));
+            }
+            Err(_) => {
+                return Err(err(&format!(
+                    "COUNT `{count_text}` is not a positive integer"
+                )));
+            }
+        };
         if count == 0 {
             return Err(err("COUNT must be at least 1"));
+        }
+        if count > MAX_SWEEP_POINTS {
+            return Err(err(&format!(
+                "COUNT {count} is more than the {MAX_SWEEP_POINTS} points a sweep may have"
+            )));
         }
         Ok(ParamRange {
             path: name.to_string(),
@@ -111,6 +130,47 @@ impl ParamRange {
             .map(|i| self.start + (self.stop - self.start) * i as f64 / n)
             .collect()
     }
+}
+
+/// Largest number of points of a sweep (the product of the COUNTs): at a
+/// few seconds per solve, 10 000 points are already a day on two cores.
+pub const MAX_SWEEP_POINTS: usize = 10_000;
+
+/// Checks a sweep's parameters before anything is solved or allocated:
+/// each key once, and at most [`MAX_SWEEP_POINTS`] points in the grid.
+/// Returns the number of points.
+pub fn check_grid(params: &[ParamRange]) -> Result<usize, ConfigError> {
+    if params.is_empty() {
+        return Err(ConfigError::BadPath {
+            path: String::new(),
+            reason: "no --param given".into(),
+        });
+    }
+    for (i, p) in params.iter().enumerate() {
+        if params[..i].iter().any(|q| q.path == p.path) {
+            return Err(ConfigError::Invalid {
+                field: format!("--param {}", p.path),
+                value: format!(
+                    "given {} times",
+                    params.iter().filter(|q| q.path == p.path).count()
+                ),
+                expected: "each swept key once (one range per key)".into(),
+            });
+        }
+    }
+    let total = params
+        .iter()
+        .try_fold(1usize, |n, p| n.checked_mul(p.count))
+        .filter(|&n| n <= MAX_SWEEP_POINTS);
+    total.ok_or_else(|| ConfigError::Invalid {
+        field: "--param".into(),
+        value: params
+            .iter()
+            .map(|p| p.count.to_string())
+            .collect::<Vec<_>>()
+            .join(" × "),
+        expected: format!("a grid of at most {MAX_SWEEP_POINTS} points"),
+    })
 }
 
 /// What solving one point returns to the sweep.
@@ -175,12 +235,7 @@ pub fn run<S: PointSolver>(
     solver: &S,
     progress: Option<&ProgressBar>,
 ) -> Result<Vec<SweepRow>, ConfigError> {
-    if params.is_empty() {
-        return Err(ConfigError::BadPath {
-            path: String::new(),
-            reason: "no --param given".into(),
-        });
-    }
+    check_grid(params)?;
     for p in params {
         if base.value_at(&p.path).is_none() {
             // optional keys are absent from the tree: try setting them
@@ -349,20 +404,17 @@ fn csv_text(s: &str) -> String {
     }
 }
 
-/// Writes `sweep.csv`: the parameter values, status, objective, stride,
-/// cycle, speed, L1, L2, the phase durations, (contact-implicit runs) the
-/// double support inside each phase and the potential contact's impulse,
-/// peak shoulder moment, work–energy
-/// residual, post-check result, iterations, solve time and error.
-/// Empty cells where a point has no value.
-pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::io::Result<()> {
-    let phase_names: Vec<String> = rows
-        .iter()
-        .filter_map(|r| r.summary.as_ref())
-        .map(|s| s.phase_names.clone())
-        .max_by_key(|n| n.len())
-        .unwrap_or_default();
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+/// Phases per cycle the CSV has columns for (the four-phase style).
+pub const CSV_PHASES: usize = 4;
+/// Phases of the contact-implicit statement (two-phase style) with a
+/// double-support column.
+pub const CSV_CONTACT_IMPLICIT_PHASES: usize = 2;
+
+/// The header of `sweep.csv` for `params`: the swept keys, then a fixed set
+/// of columns whatever the results (so files of different sweeps and of
+/// failed points line up), none with spaces. Phase k is the k-th phase of
+/// the style's sequence, named in the `phases` column.
+pub fn csv_header(params: &[ParamRange]) -> Vec<String> {
     let mut header: Vec<String> = params.iter().map(|p| csv_text(&p.path)).collect();
     header.extend(
         [
@@ -376,25 +428,15 @@ pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::
             "speed_m_per_s",
             "l1_m",
             "l2_m",
+            "phases",
         ]
         .map(String::from),
     );
-    header.extend(phase_names.iter().map(|n| format!("t_{n}_s")));
-    // contact-implicit runs: the double support found inside each phase
-    let with_ds = rows
-        .iter()
-        .filter_map(|r| r.summary.as_ref())
-        .any(|s| !s.double_support_s.is_empty());
-    let n_ds = if with_ds { phase_names.len() } else { 0 };
+    header.extend((1..=CSV_PHASES).map(|k| format!("t_phase{k}_s")));
+    header
+        .extend((1..=CSV_CONTACT_IMPLICIT_PHASES).map(|k| format!("double_support_in_phase{k}_s")));
     header.extend(
-        phase_names[..n_ds]
-            .iter()
-            .map(|n| format!("double_support_in_{n}_s")),
-    );
-    header.extend(
-        phase_names[..n_ds]
-            .iter()
-            .map(|n| format!("potential_impulse_in_{n}_n_s")),
+        (1..=CSV_CONTACT_IMPLICIT_PHASES).map(|k| format!("potential_impulse_in_phase{k}_n_s")),
     );
     header.extend(
         [
@@ -408,67 +450,105 @@ pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::
         ]
         .map(String::from),
     );
-    writeln!(f, "{}", header.join(","))?;
-    for r in rows {
-        let mut cells: Vec<String> = r.values.iter().map(|&v| csv_num(v)).collect();
-        cells.push(r.chain.to_string());
-        cells.push(csv_text(&r.status));
-        cells.push(r.success.to_string());
-        cells.push(r.warm_started.to_string());
-        match &r.summary {
-            Some(s) => {
-                for v in [
-                    s.objective,
-                    s.stride_length_m,
-                    s.cycle_time_s,
-                    s.speed_m_per_s,
-                    s.step_lengths_m[0],
-                    s.step_lengths_m[1],
-                ] {
-                    cells.push(csv_num(v));
-                }
-                for i in 0..phase_names.len() {
-                    cells.push(
-                        s.phase_durations_s
-                            .get(i)
-                            .map(|&v| csv_num(v))
-                            .unwrap_or_default(),
-                    );
-                }
-                for v in [&s.double_support_s, &s.potential_impulse_n_s] {
-                    for i in 0..n_ds {
-                        cells.push(v.get(i).map(|&x| csv_num(x)).unwrap_or_default());
-                    }
-                }
-                cells.push(csv_num(s.peak_shoulder_moment_nm));
-                cells.push(csv_num(s.work_energy_residual));
-                cells.push(s.checks_passed.to_string());
-                cells.push(s.iterations.to_string());
-                cells.push(csv_num(s.solve_seconds));
-            }
-            None => {
-                cells.extend(std::iter::repeat_n(
-                    String::new(),
-                    6 + phase_names.len() + 2 * n_ds + 5,
-                ));
-            }
-        }
-        cells.push(r.error.as_deref().map(csv_text).unwrap_or_default());
-        cells.push(r.note.as_deref().map(csv_text).unwrap_or_default());
-        writeln!(f, "{}", cells.join(","))?;
-    }
-    f.flush()
+    header
 }
 
-/// Writes `sweep.svg`: objective, stride and speed against the first
-/// parameter, one curve per chain; points that did not converge are left out
-/// (gaps in the curves).
-pub fn plot(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> Result<(), PlotError> {
+/// The cells of one row of `sweep.csv`, in [`csv_header`] order (empty
+/// where the point has no value).
+pub fn csv_row(r: &SweepRow) -> Vec<String> {
+    let mut cells: Vec<String> = r.values.iter().map(|&v| csv_num(v)).collect();
+    cells.push(r.chain.to_string());
+    cells.push(csv_text(&r.status));
+    cells.push(r.success.to_string());
+    cells.push(r.warm_started.to_string());
+    let per_phase = |v: Option<&Vec<f64>>, n: usize| -> Vec<String> {
+        (0..n)
+            .map(|i| {
+                v.and_then(|v| v.get(i))
+                    .map(|&x| csv_num(x))
+                    .unwrap_or_default()
+            })
+            .collect()
+    };
+    let s = r.summary.as_ref();
+    let num = |f: fn(&Summary) -> f64| s.map(|s| csv_num(f(s))).unwrap_or_default();
+    cells.push(num(|s| s.objective));
+    cells.push(num(|s| s.stride_length_m));
+    cells.push(num(|s| s.cycle_time_s));
+    cells.push(num(|s| s.speed_m_per_s));
+    cells.push(num(|s| s.step_lengths_m[0]));
+    cells.push(num(|s| s.step_lengths_m[1]));
+    cells.push(
+        s.map(|s| csv_text(&s.phase_names.join(";")))
+            .unwrap_or_default(),
+    );
+    cells.extend(per_phase(s.map(|s| &s.phase_durations_s), CSV_PHASES));
+    cells.extend(per_phase(
+        s.map(|s| &s.double_support_s),
+        CSV_CONTACT_IMPLICIT_PHASES,
+    ));
+    cells.extend(per_phase(
+        s.map(|s| &s.potential_impulse_n_s),
+        CSV_CONTACT_IMPLICIT_PHASES,
+    ));
+    cells.push(num(|s| s.peak_shoulder_moment_nm));
+    cells.push(num(|s| s.work_energy_residual));
+    cells.push(s.map(|s| s.checks_passed.to_string()).unwrap_or_default());
+    cells.push(s.map(|s| s.iterations.to_string()).unwrap_or_default());
+    cells.push(num(|s| s.solve_seconds));
+    cells.push(r.error.as_deref().map(csv_text).unwrap_or_default());
+    cells.push(r.note.as_deref().map(csv_text).unwrap_or_default());
+    cells
+}
+
+/// Writes `sweep.csv` atomically: [`csv_header`], then one [`csv_row`] per
+/// point.
+pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::io::Result<()> {
+    let mut text = csv_header(params).join(",");
+    text.push('\n');
+    for r in rows {
+        text.push_str(&csv_row(r).join(","));
+        text.push('\n');
+    }
+    crate::output::write_atomically(path, |tmp| {
+        std::fs::write(tmp, &text).map_err(OutputIo::from)
+    })
+    .map_err(|e| e.0)
+}
+
+/// An I/O error passed through [`crate::output::write_atomically`].
+struct OutputIo(std::io::Error);
+
+impl From<std::io::Error> for OutputIo {
+    fn from(e: std::io::Error) -> Self {
+        OutputIo(e)
+    }
+}
+
+impl From<crate::output::OutputError> for OutputIo {
+    fn from(e: crate::output::OutputError) -> Self {
+        match e {
+            crate::output::OutputError::Io { source, .. } => OutputIo(source),
+            other => OutputIo(std::io::Error::other(other.to_string())),
+        }
+    }
+}
+
+/// Writes `sweep.svg` (atomically): objective, stride and speed against the
+/// first parameter, one curve per chain. A point that did not converge
+/// leaves a gap in its curve and is marked by a vertical line labelled
+/// "failed" with its status, so no point disappears silently.
+pub fn plot(
+    rows: &[SweepRow],
+    params: &[ParamRange],
+    path: &Path,
+) -> Result<(), crate::output::OutputError> {
     let Some(p0) = params.first() else {
         return Err(PlotError::InvalidData {
             what: "sweep".into(),
             reason: "no parameter".into(),
-        });
+        }
+        .into());
     };
     let nchains = rows.iter().map(|r| r.chain + 1).max().unwrap_or(0);
     let quantity = |title: &str, unit: &str, f: fn(&Summary) -> f64| Panel {
@@ -511,10 +591,43 @@ pub fn plot(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> Result<(),
             quantity("stride L1+L2", "stride [m]", |s| s.stride_length_m),
             quantity("average speed", "speed [m/s]", |s| s.speed_m_per_s),
         ],
-        markers: vec![],
+        markers: failure_markers(rows, params),
         show_points: true,
     };
-    plot_panels(&fig, path)
+    crate::output::write_atomically(path, |tmp| plot_panels(&fig, tmp).map_err(Into::into))
+}
+
+/// One marker per failed point of the first parameter: its value and the
+/// statuses there (with the other parameters' values on a grid).
+fn failure_markers(rows: &[SweepRow], params: &[ParamRange]) -> Vec<VerticalMarker> {
+    let mut markers: Vec<VerticalMarker> = Vec::new();
+    for r in rows.iter().filter(|r| !r.success) {
+        let Some(&x) = r.values.first() else {
+            continue;
+        };
+        let what = if params.len() > 1 {
+            let rest = params[1..]
+                .iter()
+                .zip(&r.values[1..])
+                .map(|(p, v)| format!("{}={v:.4}", p.path))
+                .collect::<Vec<_>>()
+                .join(", ");
+            format!("{} at {rest}", r.status)
+        } else {
+            r.status.clone()
+        };
+        match markers.iter_mut().find(|m| m.x == x) {
+            Some(m) => {
+                m.label.push_str("; ");
+                m.label.push_str(&what);
+            }
+            None => markers.push(VerticalMarker {
+                x,
+                label: format!("failed: {what}"),
+            }),
+        }
+    }
+    markers
 }
 
 #[cfg(test)]
@@ -634,14 +747,15 @@ mod tests {
         assert_eq!(lines.len(), 13);
         let ncol = lines[0].split(',').count();
         assert!(lines[0].starts_with("model.body_mass_kg,model.crutch_shortening_m,chain,status"));
-        assert!(lines[0].contains("t_stance-on-feet_s"));
-        assert!(!lines[0].contains("double_support_in"));
+        assert!(lines[0].contains(",t_phase1_s,t_phase2_s,t_phase3_s,t_phase4_s,"));
+        assert!(!lines[0].contains(' '), "{}", lines[0]);
         for l in &lines[1..] {
             if !l.contains('"') {
                 assert_eq!(l.split(',').count(), ncol, "{l}");
             }
         }
-        // contact-implicit summaries add a double-support column per phase
+        // contact-implicit summaries fill the double-support columns, and
+        // the columns stay the same
         let mut rows_ds = rows.clone();
         for r in rows_ds.iter_mut() {
             if let Some(s) = r.summary.as_mut() {
@@ -652,10 +766,10 @@ mod tests {
         write_csv(&rows_ds, &params, &dir.join("sweep_ds.csv")).unwrap();
         let csv = std::fs::read_to_string(dir.join("sweep_ds.csv")).unwrap();
         let lines: Vec<&str> = csv.lines().collect();
-        assert!(lines[0].contains("double_support_in_stance-on-feet_s"));
+        assert!(lines[0].contains("double_support_in_phase1_s"));
         let ncol_ds = lines[0].split(',').count();
-        assert!(lines[0].contains("potential_impulse_in_swing-on-crutches_n_s"));
-        assert_eq!(ncol_ds, ncol + 4);
+        assert!(lines[0].contains("potential_impulse_in_phase2_n_s"));
+        assert_eq!(ncol_ds, ncol);
         for l in &lines[1..] {
             if !l.contains('"') {
                 assert_eq!(l.split(',').count(), ncol_ds, "{l}");
@@ -668,6 +782,37 @@ mod tests {
             assert!(c.texts.iter().any(|x| x == t), "missing {t}");
         }
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn grids_are_checked_before_solving() {
+        let p = |s: &str| s.parse::<ParamRange>().unwrap();
+        let e = check_grid(&[
+            p("model.body_mass_kg=60:90:4"),
+            p("model.body_mass_kg=1:2:2"),
+        ])
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("model.body_mass_kg") && e.contains("2 times"),
+            "{e}"
+        );
+        let e = check_grid(&[p("model.body_mass_kg=60:90:200"), p("model.n_hip=0:4:200")])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("200 × 200") && e.contains("10000"), "{e}");
+        assert_eq!(
+            check_grid(&[p("model.body_mass_kg=60:90:100"), p("model.n_hip=0:4:100")]).unwrap(),
+            10_000
+        );
+        for huge in [
+            "a=1:2:100000000000",
+            "a=1:2:18446744073709551615",
+            "a=1:2:1e11",
+        ] {
+            let e = huge.parse::<ParamRange>().unwrap_err().to_string();
+            assert!(e.contains("10000"), "{huge}: {e}");
+        }
     }
 
     #[test]

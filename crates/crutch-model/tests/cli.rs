@@ -32,7 +32,13 @@ fn default_config_round_trips_through_the_binary() {
     let dir = tmpdir("roundtrip");
     let file = dir.join("default.toml");
     std::fs::write(&file, &printed).unwrap();
-    let back = run(&["--config", file.to_str().unwrap(), "--print-config"]);
+    // from the file's directory: relative paths in a config (output.dir)
+    // resolve against it, so the printed `dir = "results"` reads back as is
+    let back = bin()
+        .current_dir(&dir)
+        .args(["--config", "default.toml", "--print-config"])
+        .output()
+        .expect("binary runs");
     assert!(back.status.success(), "{}", text(&back.stderr));
     assert_eq!(
         text(&back.stdout),
@@ -300,44 +306,31 @@ fn sweep_writes_csv_and_svg_and_records_failures() {
 
 /// The shipped four-phase configuration parses, selects the moment-step
 /// lift-offs and the flexed/extended modes, and names a reference solution
-/// that exists (paths are relative to the workspace root, where
-/// `cargo run` is started).
+/// that exists (its path is relative to the config file's directory).
 #[test]
 fn shipped_four_phase_config_is_valid() {
     use crutch_model::config::{LiftOffKind, RunConfig, StyleKind};
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let text = std::fs::read_to_string(format!(
-        "{}/configs/four_phase.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
-    let cfg = RunConfig::from_toml_str(&text).unwrap();
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/four_phase.toml");
+    let cfg = RunConfig::from_file(std::path::Path::new(file)).unwrap();
     assert_eq!(cfg.gait.style, StyleKind::FourPhase);
     assert_eq!(cfg.gait.lift_off, LiftOffKind::MomentStep);
     let guess = cfg.gait.reference_guess.expect("a reference guess");
-    assert!(
-        std::path::Path::new(root).join(&guess).is_file(),
-        "{guess} is missing"
-    );
+    assert!(std::path::Path::new(&guess).is_file(), "{guess} is missing");
 }
 
-/// The four-phase style end to end from the command line, as the crate
-/// README gives it (run from the workspace root): the shipped
+/// The four-phase style end to end from the command line: the shipped
 /// configuration solves the periodic four-phase cycle on 80 → 160
 /// intervals, passes every post-check (exit 0) and writes a summary with
-/// both double supports and about 13× the two-phase cost.
+/// both double supports and about 13× the two-phase cost. It runs from a
+/// directory other than the workspace root: the config's reference path is
+/// relative to the config file.
 #[test]
 fn four_phase_cycle_runs_from_the_command_line() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let config = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/four_phase.toml");
     let out_dir = tmpdir("four_phase");
     let out = bin()
-        .current_dir(root)
-        .args([
-            "--config",
-            "crates/crutch-model/configs/four_phase.toml",
-            "--out",
-            out_dir.to_str().unwrap(),
-        ])
+        .current_dir(&out_dir)
+        .args(["--config", config, "--out", out_dir.to_str().unwrap()])
         .output()
         .expect("binary runs");
     assert!(out.status.success(), "{}", text(&out.stderr));
@@ -357,4 +350,296 @@ fn four_phase_cycle_runs_from_the_command_line() {
     assert_eq!(d.len(), 4);
     assert!(d[1] > 0.03 && d[3] > 0.3, "double supports {d:?}");
     std::fs::remove_dir_all(&out_dir).ok();
+}
+
+/// Runs the binary with a config file written to a fresh directory; returns
+/// the output and the directory (which holds the config and is `--out`).
+fn run_with_config(tag: &str, body: &str, args: &[&str]) -> (Output, PathBuf) {
+    let dir = tmpdir(tag);
+    let file = dir.join("cfg.toml");
+    std::fs::write(&file, body).unwrap();
+    let mut all = vec!["--config", file.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let dir_s = dir.to_str().unwrap().to_string();
+    let out = bin()
+        .args(&all)
+        .args(["--out", &dir_s])
+        .output()
+        .expect("binary runs");
+    (out, dir)
+}
+
+fn assert_exit_2_naming(out: &Output, must_name: &str, what: &str) {
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{what}: {err}");
+    assert!(
+        err.contains(must_name),
+        "{what}: does not name `{must_name}`: {err}"
+    );
+    assert!(!err.contains("panicked"), "{what}: {err}");
+    assert!(
+        !text(&out.stdout).contains("iter    objective"),
+        "{what}: a solve started"
+    );
+}
+
+#[test]
+fn sweep_with_a_repeated_key_exits_2_naming_it() {
+    let dir = tmpdir("sweep_dup");
+    let out = run(&[
+        "sweep",
+        "--param",
+        "model.body_mass_kg=60:70:2",
+        "--param",
+        "model.body_mass_kg=80:90:2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_exit_2_naming(&out, "model.body_mass_kg", "repeated key");
+    assert!(
+        text(&out.stderr).contains("2 times"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(!dir.join("sweep.csv").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn sweep_with_a_huge_count_or_grid_exits_2() {
+    for count in ["100000000000", "18446744073709551615", "1e11"] {
+        let arg = format!("model.body_mass_kg=60:90:{count}");
+        let out = run(&["sweep", "--param", &arg, "--out", "/tmp"]);
+        assert_exit_2_naming(&out, "10000", &arg);
+    }
+    let out = run(&[
+        "sweep",
+        "--param",
+        "model.body_mass_kg=60:90:1000",
+        "--param",
+        "model.n_hip=0:4:1000",
+        "--out",
+        "/tmp",
+    ]);
+    assert_exit_2_naming(&out, "1000 × 1000", "1000 × 1000 grid");
+}
+
+#[test]
+fn bounds_that_are_not_pairs_are_refused_naming_the_field() {
+    bad_config(
+        "[gait.bounds]\nsigma_deg = [-60, 0, 60]\n",
+        "gait.bounds.sigma_deg",
+    );
+    bad_config("[gait.bounds]\ntau_nm = [200]\n", "gait.bounds.tau_nm");
+    bad_config(
+        "[gait.bounds]\nl2_m = [0.2, 1.6, 2.0, 3.0]\n",
+        "gait.bounds.l2_m",
+    );
+}
+
+/// Every point fails (one solver iteration allowed): the sweep exits 1,
+/// sweep.csv has the same fixed columns as any other sweep, and sweep.svg
+/// marks the failed points.
+#[test]
+fn sweep_in_which_every_point_fails_exits_1_and_marks_the_points() {
+    let params = ["model.body_mass_kg=60:80:2"];
+    let (out, dir) = run_with_config(
+        "sweep_all_fail",
+        "[solver]\nmax_iter = 1\n",
+        &["sweep", "--param", params[0], "--nodes", "4"],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}\n{}",
+        text(&out.stdout),
+        text(&out.stderr)
+    );
+    assert!(text(&out.stderr).contains("no point of the sweep converged"));
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    let ranges: Vec<crutch_model::sweep::ParamRange> =
+        params.iter().map(|p| p.parse().unwrap()).collect();
+    assert_eq!(lines[0], crutch_model::sweep::csv_header(&ranges).join(","));
+    assert!(!lines[0].contains(' '), "{}", lines[0]);
+    assert_eq!(lines.len(), 3, "{csv}");
+    let ncol = lines[0].split(',').count();
+    for l in &lines[1..] {
+        assert!(l.contains(",false,"), "{l}");
+        if !l.contains('"') {
+            assert_eq!(l.split(',').count(), ncol, "{l}");
+        }
+    }
+    let svg =
+        crutch_model::plots::svg_census(&std::fs::read_to_string(dir.join("sweep.svg")).unwrap());
+    let marks = svg.texts.iter().filter(|t| t.contains("failed")).count();
+    // one marker per failed value, labelled in each of the three panels
+    assert_eq!(marks, 2 * 3, "{:?}", svg.texts);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn physically_meaningless_values_are_refused_naming_the_field() {
+    bad_config("[model]\nknee_angle_deg = 200.0\n", "model.knee_angle_deg");
+    bad_config("[model]\nbody_mass_kg = 1e-300\n", "model.body_mass_kg");
+    bad_config("[model]\nheight_m = 1e10\n", "model.height_m");
+    bad_config("[output]\ndir = \"\"\n", "output.dir");
+    let (out, dir) = run_with_config("hip_frac", "[model]\nhip_height_frac = 0.9\n", &[]);
+    assert_exit_2_naming(&out, "model.hip_height_frac", "hip_height_frac = 0.9");
+    assert!(
+        !text(&out.stderr).contains("shoulder_height_frac"),
+        "{}",
+        text(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+    let out = run(&["--nodes", "0", "--out", "/tmp"]);
+    assert_exit_2_naming(&out, "--nodes", "--nodes 0");
+    assert!(!text(&out.stderr).contains("initial_intervals"));
+}
+
+#[test]
+fn sizes_have_upper_limits() {
+    let out = run(&["--nodes", "100000", "--out", "/tmp"]);
+    assert_exit_2_naming(&out, "--nodes", "--nodes 100000");
+    bad_config(
+        "[output]\nstick_frames = 100000000000\n",
+        "output.stick_frames",
+    );
+    bad_config(
+        "[output]\nresample_points_per_phase = 100000000000\n",
+        "output.resample_points_per_phase",
+    );
+    bad_config("[mesh]\nmax_intervals = 100000\n", "mesh.max_intervals");
+}
+
+/// A missing, unreadable or ill-fitting reference guess is a configuration
+/// error (exit 2) found before any solve, and the outputs of a previous run
+/// in the directory are left as they were.
+#[test]
+fn bad_reference_guess_exits_2_and_keeps_previous_outputs() {
+    let dir = tmpdir("refguess");
+    for f in ["summary.json", "solution.json", "trajectories.csv"] {
+        std::fs::write(dir.join(f), "previous run").unwrap();
+    }
+    std::fs::write(dir.join("not_json.json"), "this is not JSON").unwrap();
+    std::fs::write(dir.join("empty.json"), "{}").unwrap();
+    for (guess, what) in [
+        ("missing.json", "readable"),
+        ("not_json.json", "JSON"),
+        ("empty.json", "phases"),
+    ] {
+        let file = dir.join("cfg.toml");
+        std::fs::write(
+            &file,
+            format!("[gait]\nstyle = \"four-phase\"\nreference_guess = \"{guess}\"\n"),
+        )
+        .unwrap();
+        let out = run(&[
+            "--config",
+            file.to_str().unwrap(),
+            "--nodes",
+            "4",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert_exit_2_naming(&out, "gait.reference_guess", guess);
+        assert!(text(&out.stderr).contains(what), "{}", text(&out.stderr));
+        // resolved against the config file's directory
+        assert!(
+            text(&out.stderr).contains(dir.join(guess).to_str().unwrap()),
+            "{}",
+            text(&out.stderr)
+        );
+        for f in ["summary.json", "solution.json", "trajectories.csv"] {
+            assert_eq!(
+                std::fs::read_to_string(dir.join(f)).unwrap(),
+                "previous run",
+                "{f} changed by {guess}"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A bad output directory is found before solving (the probe cannot create
+/// a directory under a regular file).
+#[test]
+fn bad_out_is_refused_before_solving() {
+    let dir = tmpdir("bad_out");
+    let file = dir.join("a_file");
+    std::fs::write(&file, "").unwrap();
+    let target = file.join("sub");
+    let out = run(&["--nodes", "4", "--out", target.to_str().unwrap()]);
+    assert_exit_2_naming(&out, "--out", "--out under a file");
+    let out = run(&[
+        "sweep",
+        "--param",
+        "model.body_mass_kg=60:70:2",
+        "--out",
+        target.to_str().unwrap(),
+    ]);
+    assert_exit_2_naming(&out, "--out", "sweep --out under a file");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `output.dir` in a config file is relative to the file's directory, not
+/// to the working directory; `--out` stays relative to the working
+/// directory.
+#[test]
+fn relative_paths_resolve_against_the_config_file() {
+    let dir = tmpdir("relative");
+    let sub = dir.join("sub");
+    std::fs::create_dir_all(&sub).unwrap();
+    std::fs::write(sub.join("cfg.toml"), "[output]\ndir = \"out\"\n").unwrap();
+    let out = bin()
+        .current_dir(&dir)
+        .args(["--config", "sub/cfg.toml", "--print-config"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("dir = \"sub/out\""),
+        "{}",
+        text(&out.stdout)
+    );
+    let out = bin()
+        .current_dir(&dir)
+        .args([
+            "--config",
+            "sub/cfg.toml",
+            "--out",
+            "here",
+            "--print-config",
+        ])
+        .output()
+        .unwrap();
+    assert!(text(&out.stdout).contains("dir = \"here\""));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Outputs are written under temporary names and renamed into place: after
+/// a run no temporary file is left, and every file is the new run's.
+#[test]
+fn outputs_replace_previous_ones_atomically() {
+    let dir = tmpdir("atomic");
+    for f in crutch_model::output::RUN_FILES {
+        std::fs::write(dir.join(f), "previous run").unwrap();
+    }
+    let (out, dir) = run_with_config(
+        "atomic",
+        "[solver]\nmax_iter = 3\nprint_level = 0\n",
+        &["--nodes", "4"],
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    for f in crutch_model::output::RUN_FILES {
+        let t = std::fs::read_to_string(dir.join(f)).unwrap();
+        assert_ne!(t, "previous run", "{f} not replaced");
+    }
+    let leftovers: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp-") || n.contains("probe"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    std::fs::remove_dir_all(&dir).ok();
 }
