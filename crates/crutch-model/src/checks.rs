@@ -33,11 +33,11 @@ use crate::styles::{GaitProblem, parts::FloorPoint};
 pub struct CheckTolerances {
     /// Points per phase of the fine resampling.
     pub resample_points: usize,
-    /// Allowed negative λ_y on the resampling [N].
+    /// Allowed negative λ_y on the resampling \[N\].
     pub lambda_y_n: f64,
-    /// Allowed penetration of the swinging contact on the resampling [m].
+    /// Allowed penetration of the swinging contact on the resampling \[m\].
     pub clearance_m: f64,
-    /// Position drift of closed contacts [m] (spec: 1e-5).
+    /// Position drift of closed contacts \[m\] (spec: 1e-5).
     pub drift_position_m: f64,
     /// Velocity drift of closed contacts [m/s] (spec: 1e-4).
     pub drift_velocity_m_per_s: f64,
@@ -83,14 +83,14 @@ pub struct ImpactCheck {
     pub style_uses_release: bool,
     /// max |q̇⁺(OCP) − q̇⁺(re-solved candidate used by the style)|.
     pub post_velocity_mismatch: f64,
-    /// Kinetic energy lost by the OCP's jump [J] (positive).
+    /// Kinetic energy lost by the OCP's jump \[J\] (positive).
     pub energy_loss_j: f64,
     /// True if the style uses an impact-free touchdown at rest here.
     pub soft_touchdown: bool,
     /// max |C_new q̇⁻| of the touching-down contact [m/s].
     pub touchdown_speed_m_per_s: f64,
     /// Width of the keep-both admissible approach cone at the strike pose
-    /// [deg] (0: only a touchdown at rest is keep-both consistent).
+    /// \[deg\] (0: only a touchdown at rest is keep-both consistent).
     pub keep_both_cone_deg: f64,
     /// Check passed: the used candidate is consistent, the other is not, and
     /// the OCP agrees with it (soft touchdown: the contact arrives at rest
@@ -105,7 +105,7 @@ pub struct DriftCheck {
     pub phase: String,
     /// Contact.
     pub contact: crate::model::Contact,
-    /// max |r − r_floor| [m].
+    /// max |r − r_floor| \[m\].
     pub max_position_m: f64,
     /// max |C v| [m/s].
     pub max_velocity_m_per_s: f64,
@@ -118,11 +118,11 @@ pub struct DriftCheck {
 pub struct PostChecks {
     /// Impact re-solves, per strike.
     pub impacts: Vec<ImpactCheck>,
-    /// min λ_y over all closed contacts on the resampling [N].
+    /// min λ_y over all closed contacts on the resampling \[N\].
     pub min_lambda_y_n: f64,
     /// λ_y ≥ −tol everywhere.
     pub lambda_y_passed: bool,
-    /// min height of the swinging contact (interior of single-support phases) [m].
+    /// min height of the swinging contact (interior of single-support phases) \[m\].
     pub min_clearance_m: f64,
     /// Clearance ≥ −tol everywhere.
     pub clearance_passed: bool,
@@ -130,11 +130,11 @@ pub struct PostChecks {
     pub drift: Vec<DriftCheck>,
     /// All drifts within tolerance.
     pub drift_passed: bool,
-    /// ∮ τ (σ̇ − φ̇) dt [J].
+    /// ∮ τ (σ̇ − φ̇) dt \[J\].
     pub shoulder_work_j: f64,
-    /// Σ impact losses [J].
+    /// Σ impact losses \[J\].
     pub impact_losses_j: f64,
-    /// Gross shoulder work ∮ |τ (σ̇ − φ̇)| dt on the resampling [J].
+    /// Gross shoulder work ∮ |τ (σ̇ − φ̇)| dt on the resampling \[J\].
     pub shoulder_gross_work_j: f64,
     /// |work − losses| / max(|losses|, gross work, 1e-12): relative to the
     /// energy turnover, so that it stays defined when the losses vanish

@@ -5,8 +5,8 @@
 //! [`crate::model::CrutchModel`] builds with `autodiff_dyn::planar`; the
 //! tests compare both to 1e-9 and to the spec's §2.7 reference numbers.
 //!
-//! Coordinates `q = [x, y, σ, φ, θ]` (CoM of segment 1 [m], absolute segment
-//! angles [rad], CCW positive from the upright reference pose).
+//! Coordinates `q = [x, y, σ, φ, θ]` (CoM of segment 1 \[m\], absolute segment
+//! angles \[rad\], CCW positive from the upright reference pose).
 
 use num_dual::DualNum;
 
@@ -99,7 +99,7 @@ impl ClosedForm {
         f
     }
 
-    /// Contact point position r_T or r_F (§1.2) [m].
+    /// Contact point position r_T or r_F (§1.2) \[m\].
     pub fn contact_point<D: DualNum<Primitive = f64> + Copy>(
         &self,
         c: Contact,
@@ -153,13 +153,13 @@ impl ClosedForm {
         }
     }
 
-    /// Gravitational potential V_g (§2) [J].
+    /// Gravitational potential V_g (§2) \[J\].
     pub fn gravity_potential<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D; 5]) -> D {
         let d = &self.d;
         (q[1] * d.m + q[2].cos() * d.a - q[3].cos() * d.b - q[4].cos() * d.c) * d.g
     }
 
-    /// Kinetic energy ½ q̇ᵀ M q̇ [J].
+    /// Kinetic energy ½ q̇ᵀ M q̇ \[J\].
     pub fn kinetic_energy<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D; 5], v: &[D; 5]) -> D {
         let m = self.mass_matrix(q);
         let mut t = D::zero();

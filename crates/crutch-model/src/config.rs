@@ -209,19 +209,19 @@ impl FormulationKind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Bounds {
-    /// Arms + crutches angle σ [deg].
+    /// Arms + crutches angle σ \[deg\].
     pub sigma_deg: [f64; 2],
-    /// Trunk angle φ [deg] (> 0 leaning backward).
+    /// Trunk angle φ \[deg\] (> 0 leaning backward).
     pub phi_deg: [f64; 2],
-    /// Legs angle θ [deg] (> 0 feet ahead of the hip).
+    /// Legs angle θ \[deg\] (> 0 feet ahead of the hip).
     pub theta_deg: [f64; 2],
-    /// Hip flexion θ − φ [deg] (also the validity range of the hip model).
+    /// Hip flexion θ − φ \[deg\] (also the validity range of the hip model).
     pub hip_flexion_deg: [f64; 2],
-    /// Shoulder flexion σ − φ [deg].
+    /// Shoulder flexion σ − φ \[deg\].
     pub shoulder_flexion_deg: [f64; 2],
-    /// x of CoM1 [m].
+    /// x of CoM1 \[m\].
     pub x_m: [f64; 2],
-    /// y of CoM1 [m].
+    /// y of CoM1 \[m\].
     pub y_m: [f64; 2],
     /// Linear velocities ẋ, ẏ [m/s].
     pub linear_velocity_m_per_s: [f64; 2],
@@ -233,13 +233,13 @@ pub struct Bounds {
     pub lambda_y_body_weights: [f64; 2],
     /// Tangential contact force λ_x in body weights (m g).
     pub lambda_x_body_weights: [f64; 2],
-    /// Single-support phase durations T1, T3 [s].
+    /// Single-support phase durations T1, T3 \[s\].
     pub single_support_s: [f64; 2],
-    /// Double-support phase durations T2, T4 (four-phase style) [s].
+    /// Double-support phase durations T2, T4 (four-phase style) \[s\].
     pub double_support_s: [f64; 2],
-    /// Crutch step L1 [m].
+    /// Crutch step L1 \[m\].
     pub l1_m: [f64; 2],
-    /// Body/foot step L2 [m]; its lower bound is active at the optimum (spec §5.5 note).
+    /// Body/foot step L2 \[m\]; its lower bound is active at the optimum (spec §5.5 note).
     pub l2_m: [f64; 2],
 }
 
@@ -335,7 +335,7 @@ pub struct GaitConfig {
     /// If set, the average speed (L1 + L2)/(T1 + T3) is fixed to this value [m/s].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub prescribed_speed_m_per_s: Option<f64>,
-    /// If set, the stride L1 + L2 is fixed to this value [m].
+    /// If set, the stride L1 + L2 is fixed to this value \[m\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub prescribed_stride_m: Option<f64>,
     /// Bounds of spec §5.5.
@@ -436,7 +436,7 @@ pub struct SolverConfig {
     pub acceptable_tol: f64,
     /// Iteration limit per mesh (`max_iter`).
     pub max_iter: usize,
-    /// Wall-time limit per mesh [s] (`max_wall_time`).
+    /// Wall-time limit per mesh \[s\] (`max_wall_time`).
     pub max_wall_time_s: f64,
     /// Initial barrier parameter of the first (cold) solve (`mu_init`).
     pub mu_init: f64,

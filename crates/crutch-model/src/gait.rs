@@ -118,9 +118,9 @@ pub fn style_options_from(cfg: &RunConfig) -> StyleOptions {
 pub struct PointState {
     /// Phase index.
     pub phase: usize,
-    /// Time within the phase [s].
+    /// Time within the phase \[s\].
     pub t_phase: f64,
-    /// Time from the start of the cycle (start of the first phase) [s].
+    /// Time from the start of the cycle (start of the first phase) \[s\].
     pub t_cycle: f64,
     /// q = [x, y, σ, φ, θ] [m, rad].
     pub q: [f64; 5],
@@ -130,7 +130,7 @@ pub struct PointState {
     pub a: [f64; 5],
     /// Shoulder moment τ (both shoulders, on the arms, CCW +) [N m].
     pub tau: f64,
-    /// Contact forces of the phase's contacts, with their contact [N].
+    /// Contact forces of the phase's contacts, with their contact \[N\].
     pub lambda: Vec<(Contact, [f64; 2])>,
 }
 
@@ -208,29 +208,29 @@ pub fn resample(gp: &GaitProblem, sol: &Solution, points_per_phase: usize) -> Ve
 pub struct GaitMetrics {
     /// J = ∫τ² dt / (L1 + L2) (unscaled) [N² m s / m].
     pub objective: f64,
-    /// L1 + L2 [m].
+    /// L1 + L2 \[m\].
     pub stride_m: f64,
-    /// Σ phase durations [s].
+    /// Σ phase durations \[s\].
     pub cycle_s: f64,
     /// stride / cycle [m/s].
     pub speed_m_per_s: f64,
-    /// [L1, L2] [m].
+    /// [L1, L2] \[m\].
     pub step_lengths_m: [f64; 2],
     /// Phase names.
     pub phase_names: Vec<String>,
-    /// Phase durations [s].
+    /// Phase durations \[s\].
     pub phase_durations_s: Vec<f64>,
     /// max |τ| on the fine resampling [N m].
     pub peak_shoulder_moment_nm: f64,
-    /// Kinetic energy lost at each strike, in strike order (positive = lost) [J].
+    /// Kinetic energy lost at each strike, in strike order (positive = lost) \[J\].
     pub impact_energy_loss_j: Vec<f64>,
-    /// Net shoulder work ∮ τ (σ̇ − φ̇) dt with the transcription's quadrature [J].
+    /// Net shoulder work ∮ τ (σ̇ − φ̇) dt with the transcription's quadrature \[J\].
     pub shoulder_work_j: f64,
     /// Which bounds are active (within 1e-6 relative), e.g. "L2 lower".
     pub active_bounds: Vec<String>,
     /// Contact-implicit statement only (empty otherwise): per phase, the
     /// time in which its potential contact carries more than 1 % of the
-    /// body weight, i.e. the double support found inside the phase [s].
+    /// body weight, i.e. the double support found inside the phase \[s\].
     pub double_support_s: Vec<f64>,
     /// Contact-implicit statement only (empty otherwise): per phase, the
     /// normal impulse ∫λy dt of its potential contact (trapezoid over the
@@ -239,7 +239,7 @@ pub struct GaitMetrics {
     pub potential_impulse_n_s: Vec<f64>,
 }
 
-/// Per phase of a contact-implicit solution: the time [s] in which the
+/// Per phase of a contact-implicit solution: the time \[s\] in which the
 /// potential contact's normal force exceeds 1 % of the body weight (both
 /// ends of an interval above it), and its normal impulse ∫λy dt [N s]
 /// (trapezoid over the points). Both empty if no phase has a potential
@@ -285,7 +285,7 @@ pub struct GaitResult {
     pub mesh_history: Vec<MeshStep>,
     /// Iterations summed over the continuation.
     pub iterations: usize,
-    /// Wall time of all solves [s].
+    /// Wall time of all solves \[s\].
     pub solve_seconds: f64,
     /// Metrics of the final solution.
     pub metrics: GaitMetrics,

@@ -1,6 +1,6 @@
 //! Passive hip moment of Riener & Edrich (1999), knee locked (spec §2.4).
 //!
-//! The hip flexion angle is `φ_H = θ − φ` [rad] (legs forward of the trunk
+//! The hip flexion angle is `φ_H = θ − φ` \[rad\] (legs forward of the trunk
 //! positive). The moment is the total passive hip **flexion** moment of
 //! `n_hip` hips [N m]; it acts `+` on the legs and `−` on the trunk, i.e. its
 //! generalized force is `M_hip · [0, 0, 0, −1, 1]`.
@@ -45,7 +45,7 @@ impl HipModel {
         }
     }
 
-    /// Passive flexion moment of ONE hip [N m] at hip flexion `phi_h` [rad].
+    /// Passive flexion moment of ONE hip [N m] at hip flexion `phi_h` \[rad\].
     pub fn moment_one<D: DualNum<Primitive = f64> + Copy>(&self, phi_h: D) -> D {
         let u = phi_h * DEG;
         (-(u * self.b1) + self.a1).exp() - (u * self.b2 + self.a2).exp() + self.c
@@ -70,7 +70,7 @@ impl HipModel {
             + u * self.c
     }
 
-    /// Elastic potential of the `n_hip` hips [J], `dV/dφ_H = −M_hip`, `V(0) = 0`.
+    /// Elastic potential of the `n_hip` hips \[J\], `dV/dφ_H = −M_hip`, `V(0) = 0`.
     pub fn potential<D: DualNum<Primitive = f64> + Copy>(&self, phi_h: D) -> D {
         let u = phi_h * DEG;
         -(self.antiderivative(u) - self.antiderivative(D::zero())) * (self.n_hip / DEG)

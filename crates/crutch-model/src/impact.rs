@@ -21,7 +21,7 @@ pub struct ImpactMap {
     pub v_plus: [f64; 5],
     /// Impulses Λ, 2 per contact (x, y) [N s].
     pub impulse: Vec<f64>,
-    /// Kinetic energy change T⁺ − T⁻ = −½ Δq̇ᵀ M Δq̇ [J] (≤ 0).
+    /// Kinetic energy change T⁺ − T⁻ = −½ Δq̇ᵀ M Δq̇ \[J\] (≤ 0).
     pub energy_change: f64,
 }
 
@@ -63,7 +63,7 @@ pub fn impact_velocities<D: DualNum<Primitive = f64> + Copy>(
 }
 
 /// Kinetic energy change of a velocity jump by Carnot's theorem,
-/// `−½ (q̇⁺ − q̇⁻)ᵀ M (q̇⁺ − q̇⁻)` [J].
+/// `−½ (q̇⁺ − q̇⁻)ᵀ M (q̇⁺ − q̇⁻)` \[J\].
 pub fn carnot_loss(
     model: &CrutchModel,
     q: &[f64; 5],
@@ -183,15 +183,15 @@ pub struct KeepBothCone {
     pub new_normal_per_velocity: [f64; 2],
     /// `b`: old-contact normal impulse per unit approach velocity [N s/(m/s)].
     pub old_normal_per_velocity: [f64; 2],
-    /// Angular width of the admissible cone [deg] (0: only `w = 0`),
+    /// Angular width of the admissible cone \[deg\] (0: only `w = 0`),
     /// resolved to [`KEEP_BOTH_CONE_RESOLUTION_DEG`].
     pub width_deg: f64,
-    /// Admissible direction range `[from, to]` [deg] (0° = forward,
+    /// Admissible direction range `[from, to]` \[deg\] (0° = forward,
     /// −90° = straight down), if the cone is not empty.
     pub range_deg: Option<[f64; 2]>,
 }
 
-/// Angular resolution of [`keep_both_cone`] [deg].
+/// Angular resolution of [`keep_both_cone`] \[deg\].
 pub const KEEP_BOTH_CONE_RESOLUTION_DEG: f64 = 0.01;
 
 /// The keep-both admissible approach cone of a strike of `new` while `old`

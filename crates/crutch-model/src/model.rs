@@ -2,9 +2,9 @@
 //! type `D: DualNum<Primitive = f64> + Copy`.
 //!
 //! `q = [x, y, σ, φ, θ]`: `(x, y)` is the CoM of segment 1 (arms + crutches)
-//! [m]; σ, φ, θ are the absolute angles of segment 1 (arms + crutches),
+//! \[m\]; σ, φ, θ are the absolute angles of segment 1 (arms + crutches),
 //! segment 2 (trunk) and segment 3 (legs + KAFOs) from the upright reference
-//! pose [rad], counter-clockwise positive (σ > 0: crutch tip ahead of the
+//! pose \[rad\], counter-clockwise positive (σ > 0: crutch tip ahead of the
 //! shoulder; θ > 0: feet ahead of the hip; φ > 0: trunk leaning back).
 //!
 //! Equations of motion (spec eq. 1):
@@ -29,7 +29,7 @@ pub const SHOULDER_MAP: [f64; 5] = [0.0, 0.0, 1.0, -1.0, 0.0];
 /// Hip moment mapping ∂φ_H/∂q (§2.3).
 pub const HIP_MAP: [f64; 5] = [0.0, 0.0, 0.0, -1.0, 1.0];
 
-/// Points of the stick figure [m] (for plots).
+/// Points of the stick figure \[m\] (for plots).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SegmentPoints {
     /// Crutch tip T.
@@ -74,7 +74,7 @@ impl Phase {
     }
 }
 
-/// `h²` [m²] below which [`CrutchModel::four_bar_pose`] continues the
+/// `h²` \[m²\] below which [`CrutchModel::four_bar_pose`] continues the
 /// shoulder's distance `h` from the hip → tip line by the tangent of `√h²`
 /// (0.5 cm²).
 pub const FOUR_BAR_H2_JOIN: f64 = 0.5e-4;
@@ -151,7 +151,7 @@ impl CrutchModel {
         f
     }
 
-    /// Contact point position [m].
+    /// Contact point position \[m\].
     pub fn contact_point<D: DualNum<Primitive = f64> + Copy>(
         &self,
         c: Contact,
@@ -192,7 +192,7 @@ impl CrutchModel {
 
     /// Residual of the equations of motion,
     /// `M a + k − kᵉ − R τ − Σ C_iᵀ λ_i` (5 entries) for the contacts
-    /// `contacts` with forces `lambda` (2 per contact, stacked) [N].
+    /// `contacts` with forces `lambda` (2 per contact, stacked) \[N\].
     pub fn eom_residual<D: DualNum<Primitive = f64> + Copy>(
         &self,
         q: &[D; 5],
@@ -242,7 +242,7 @@ impl CrutchModel {
 
     /// Index-1 constrained dynamics: solves
     /// `[M −Cᵀ; C 0][q̈; λ] = [kᵉ + R τ − k; −Ċ q̇]` for the contact set.
-    /// Returns `(q̈, λ)` (λ stacked per contact, [N]) or `None` if singular.
+    /// Returns `(q̈, λ)` (λ stacked per contact, \[N\]) or `None` if singular.
     pub fn constrained_accel<D: DualNum<Primitive = f64> + Copy>(
         &self,
         q: &[D; 5],
@@ -281,23 +281,23 @@ impl CrutchModel {
         Some((acc, b[5..].to_vec()))
     }
 
-    /// Kinetic energy ½ q̇ᵀ M q̇ [J].
+    /// Kinetic energy ½ q̇ᵀ M q̇ \[J\].
     pub fn kinetic_energy<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D; 5], v: &[D; 5]) -> D {
         self.planar.kinetic_energy(q, v)
     }
 
-    /// Gravitational potential energy [J] (zero at y = 0 with the segment CoMs at
+    /// Gravitational potential energy \[J\] (zero at y = 0 with the segment CoMs at
     /// their reference offsets, as the spec's V_g).
     pub fn gravity_potential<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D; 5]) -> D {
         self.planar.gravity_potential(q)
     }
 
-    /// Elastic hip potential V_hip(θ − φ) [J].
+    /// Elastic hip potential V_hip(θ − φ) \[J\].
     pub fn hip_potential<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D; 5]) -> D {
         self.hip.potential(q[4] - q[3])
     }
 
-    /// Total mechanical energy T + V_g + V_hip [J].
+    /// Total mechanical energy T + V_g + V_hip \[J\].
     pub fn energy<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D; 5], v: &[D; 5]) -> D {
         self.kinetic_energy(q, v) + self.gravity_potential(q) + self.hip_potential(q)
     }
@@ -394,7 +394,7 @@ impl CrutchModel {
     }
 
     /// The closed four-bar of double support (feet at `foot`, crutch tips
-    /// at `tip` [m]) from the leg angle θ [rad]: the 1-DoF minimal
+    /// at `tip` \[m\]) from the leg angle θ \[rad\]: the 1-DoF minimal
     /// coordinate of the double-support phases. The hip is at
     /// `foot − l3 e(θ)`, the shoulder at the intersection of the circles of
     /// radius `l2s` about the hip and `l1` about the tip, on the side
@@ -404,7 +404,7 @@ impl CrutchModel {
     /// cannot change without passing the singular pose where trunk and
     /// crutch are collinear).
     ///
-    /// Returns `(q, h²)`, with `h` [m] the distance of the shoulder from the
+    /// Returns `(q, h²)`, with `h` \[m\] the distance of the shoulder from the
     /// hip → tip line: `h² > 0` for a regular pose; `h² < 0` means the
     /// four-bar cannot close at this θ. Below `h² = FOUR_BAR_H2_JOIN`
     /// (0.5 cm², under the phase's closure-margin bound of 1 cm²) `h` is
@@ -453,7 +453,7 @@ impl CrutchModel {
         (q, h2)
     }
 
-    /// Signed distance [m] of the shoulder from the hip → crutch-tip line at
+    /// Signed distance \[m\] of the shoulder from the hip → crutch-tip line at
     /// `q`, positive on the side of assembly mode +1 of
     /// [`CrutchModel::four_bar_pose`] (for a closed pose, `mode · h`). Its
     /// sign tells which assembly mode a pose with both contacts on the floor
@@ -515,7 +515,7 @@ impl CrutchModel {
         }
     }
 
-    /// Stick-figure points at `q` [m].
+    /// Stick-figure points at `q` \[m\].
     pub fn points(&self, q: &[f64; 5]) -> SegmentPoints {
         let d = &self.derived;
         let e = |a: f64| [a.sin(), -a.cos()];
@@ -536,7 +536,7 @@ impl CrutchModel {
 
     /// Solve for σ and θ (given φ) so that the feet are at `(foot_x, 0)` and
     /// the crutch tips at `(tip_x, 0)` (a closed four-bar pose), by Newton's
-    /// method from `guess = [σ, θ]` [rad]. Returns the full q with the
+    /// method from `guess = [σ, θ]` \[rad\]. Returns the full q with the
     /// `anchor` contact exactly on its point, or `None` if Newton fails.
     pub fn double_contact_pose(
         &self,

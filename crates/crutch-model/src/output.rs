@@ -59,7 +59,7 @@ pub struct PhaseSamples {
     pub foot_contact: bool,
     /// True if the crutch tips are on the ground in this phase.
     pub crutch_contact: bool,
-    /// Cycle time of each sample [s].
+    /// Cycle time of each sample \[s\].
     pub time_s: Vec<f64>,
     /// Generalized coordinates `[x, y, σ, φ, θ]` [m, m, rad, rad, rad].
     pub q: Vec<[f64; 5]>,
@@ -67,9 +67,9 @@ pub struct PhaseSamples {
     pub qdot: Vec<[f64; 5]>,
     /// Shoulder moment τ (both shoulders, on the arms, CCW +) [N m].
     pub tau_nm: Vec<f64>,
-    /// Ground reaction on the feet `[λx, λy]` [N], if closed.
+    /// Ground reaction on the feet `[λx, λy]` \[N\], if closed.
     pub foot_force_n: Option<Vec<[f64; 2]>>,
-    /// Ground reaction on the crutch tips `[λx, λy]` [N], if closed.
+    /// Ground reaction on the crutch tips `[λx, λy]` \[N\], if closed.
     pub crutch_force_n: Option<Vec<[f64; 2]>>,
 }
 
@@ -118,8 +118,8 @@ impl CycleSamples {
     }
 }
 
-/// Writes `trajectories.csv`: one row per sample with the phase name, t [s],
-/// q (m, rad), q̇ (m/s, rad/s), τ [N m] and the contact forces [N] (empty
+/// Writes `trajectories.csv`: one row per sample with the phase name, t \[s\],
+/// q (m, rad), q̇ (m/s, rad/s), τ [N m] and the contact forces \[N\] (empty
 /// where the contact is open).
 pub fn write_trajectories_csv(c: &CycleSamples, path: &Path) -> Result<(), OutputError> {
     use std::io::Write;

@@ -34,9 +34,9 @@ pub enum ParamError {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CrutchParameters {
-    /// Subject body mass M [kg] (without devices). Default 70.
+    /// Subject body mass M \[kg\] (without devices). Default 70.
     pub body_mass_kg: f64,
-    /// Subject height H [m]. Default 1.75.
+    /// Subject height H \[m\]. Default 1.75.
     pub height_m: f64,
     /// Glenohumeral (shoulder) height / H. Default 0.818.
     pub shoulder_height_frac: f64,
@@ -64,12 +64,12 @@ pub struct CrutchParameters {
     pub leg_com_frac: f64,
     /// Leg radius of gyration about its CoM / leg length. Default 0.326.
     pub leg_gyration_frac: f64,
-    /// Mass of one forearm crutch [kg] (uniform rod grip → tip). Default 0.6.
+    /// Mass of one forearm crutch \[kg\] (uniform rod grip → tip). Default 0.6.
     pub crutch_mass_kg: f64,
-    /// Crutch shortening Δ [m]: handgrip → tip length is `wrist_height_frac·H − Δ`,
+    /// Crutch shortening Δ \[m\]: handgrip → tip length is `wrist_height_frac·H − Δ`,
     /// representing the flexed elbow; equals `l2s + l3 − l1` (spec §1.5). Must be > 0. Default 0.03.
     pub crutch_shortening_m: f64,
-    /// Mass of one KAFO [kg] (uniform rod hip → sole). Default 2.0.
+    /// Mass of one KAFO \[kg\] (uniform rod hip → sole). Default 2.0.
     pub kafo_mass_kg: f64,
     /// Number of hip joints in parallel n_hip (scale of the passive hip moment;
     /// 0 switches it off). Default 2.
@@ -88,7 +88,7 @@ pub struct CrutchParameters {
     pub hip_b2: f64,
     /// Riener & Edrich constant term [N m]. Default 8.072.
     pub hip_c: f64,
-    /// Knee flexion angle of the locked KAFO [deg]. Default 0 (fully extended).
+    /// Knee flexion angle of the locked KAFO \[deg\]. Default 0 (fully extended).
     pub knee_angle_deg: f64,
     /// Optional viscous hip damping c_H [N m s/rad] (addition, spec §2.4). Default 0.
     pub hip_damping_nms_per_rad: f64,
@@ -141,43 +141,43 @@ impl Default for CrutchParameters {
 /// segment 3 = two legs + two KAFOs. Distances are along the segment axes.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Derived {
-    /// Arm length shoulder → wrist [m].
+    /// Arm length shoulder → wrist \[m\].
     pub l_arm: f64,
-    /// Trunk length hip → shoulder [m].
+    /// Trunk length hip → shoulder \[m\].
     pub l_trunk: f64,
-    /// Leg length hip → ankle [m].
+    /// Leg length hip → ankle \[m\].
     pub l_leg: f64,
-    /// Crutch length handgrip → tip [m].
+    /// Crutch length handgrip → tip \[m\].
     pub crutch_length: f64,
-    /// Mass of segment 1 [kg].
+    /// Mass of segment 1 \[kg\].
     pub m1: f64,
-    /// Shoulder → CoM1 [m].
+    /// Shoulder → CoM1 \[m\].
     pub d1s: f64,
     /// Inertia of segment 1 about CoM1 [kg m²].
     pub i1: f64,
-    /// Shoulder → crutch tip [m].
+    /// Shoulder → crutch tip \[m\].
     pub l1: f64,
-    /// CoM1 → crutch tip [m].
+    /// CoM1 → crutch tip \[m\].
     pub d1t: f64,
-    /// Mass of segment 2 [kg].
+    /// Mass of segment 2 \[kg\].
     pub m2: f64,
-    /// Hip → shoulder [m].
+    /// Hip → shoulder \[m\].
     pub l2s: f64,
-    /// Hip → CoM2 [m].
+    /// Hip → CoM2 \[m\].
     pub d2: f64,
-    /// CoM2 → shoulder, `l2s − d2` [m].
+    /// CoM2 → shoulder, `l2s − d2` \[m\].
     pub a2: f64,
     /// Inertia of segment 2 about CoM2 [kg m²].
     pub i2: f64,
-    /// Mass of segment 3 [kg].
+    /// Mass of segment 3 \[kg\].
     pub m3: f64,
-    /// Hip → CoM3 [m].
+    /// Hip → CoM3 \[m\].
     pub d3: f64,
     /// Inertia of segment 3 about CoM3 [kg m²].
     pub i3: f64,
-    /// Hip → foot contact point [m].
+    /// Hip → foot contact point \[m\].
     pub l3: f64,
-    /// Total mass m = m1 + m2 + m3 [kg].
+    /// Total mass m = m1 + m2 + m3 \[kg\].
     pub m: f64,
     /// A = (m2 + m3) d1s [kg m].
     pub a: f64,
@@ -191,15 +191,15 @@ pub struct Derived {
     pub j2: f64,
     /// J3 = I3 + m3 d3² [kg m²].
     pub j3: f64,
-    /// Clearance margin Δ = l2s + l3 − l1 [m] (spec §1.5).
+    /// Clearance margin Δ = l2s + l3 − l1 \[m\] (spec §1.5).
     pub delta: f64,
     /// g [m/s²].
     pub g: f64,
 }
 
-/// Plausible body mass [kg] of the subject.
+/// Plausible body mass \[kg\] of the subject.
 pub const BODY_MASS_KG: (f64, f64) = (20.0, 300.0);
-/// Plausible body height [m] of the subject.
+/// Plausible body height \[m\] of the subject.
 pub const HEIGHT_M: (f64, f64) = (1.0, 2.5);
 /// Anthropometric ranges of the landmark heights, as fractions of the body
 /// height, around Winter's values (0.818, 0.530, 0.485, 0.039).
@@ -210,7 +210,7 @@ pub const HIP_FRAC: (f64, f64) = (0.40, 0.65);
 pub const WRIST_FRAC: (f64, f64) = (0.35, 0.60);
 /// See [`SHOULDER_FRAC`].
 pub const ANKLE_FRAC: (f64, f64) = (0.01, 0.10);
-/// Knee flexion range [deg] (0 = straight; the knee cannot hyperextend far
+/// Knee flexion range \[deg\] (0 = straight; the knee cannot hyperextend far
 /// nor flex past about 140°).
 pub const KNEE_ANGLE_DEG: (f64, f64) = (0.0, 140.0);
 

@@ -142,7 +142,7 @@ impl PlanarCrutch {
         g
     }
 
-    /// Contact point position [m].
+    /// Contact point position \[m\].
     pub fn contact_point<D: DualNum<Primitive = f64> + Copy>(
         &self,
         c: Contact,
@@ -200,12 +200,12 @@ impl PlanarCrutch {
             .unwrap_or([nan(), nan()])
     }
 
-    /// Kinetic energy [J].
+    /// Kinetic energy \[J\].
     pub fn kinetic_energy<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D; 5], v: &[D; 5]) -> D {
         self.model.kinetic_energy(q, v).unwrap_or(nan())
     }
 
-    /// Gravitational potential energy [J].
+    /// Gravitational potential energy \[J\].
     pub fn gravity_potential<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D; 5]) -> D {
         self.model.potential_energy(q).unwrap_or(nan())
     }

@@ -76,18 +76,18 @@ fn draw_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
 /// One stick-figure frame: the model's key points at one instant.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StickFrame {
-    /// Time of the frame in the cycle [s].
+    /// Time of the frame in the cycle \[s\].
     pub time_s: f64,
-    /// Shoulder (glenohumeral joint) [m].
+    /// Shoulder (glenohumeral joint) \[m\].
     pub shoulder: Point,
-    /// Hip (greater trochanter) [m].
+    /// Hip (greater trochanter) \[m\].
     pub hip: Point,
-    /// Foot contact point (both feet) [m].
+    /// Foot contact point (both feet) \[m\].
     pub foot: Point,
-    /// Crutch tip (both crutches) [m].
+    /// Crutch tip (both crutches) \[m\].
     pub crutch_tip: Point,
     /// Top of the trunk/head, drawn as an extension of the trunk with a head
-    /// circle, if given [m].
+    /// circle, if given \[m\].
     pub head: Option<Point>,
     /// True if the feet are on the ground at this instant (draws a marker).
     pub foot_contact: bool,
@@ -108,7 +108,7 @@ fn finite(p: &Point) -> bool {
     p[0].is_finite() && p[1].is_finite()
 }
 
-/// Radius of the head circle of the stick figures [m].
+/// Radius of the head circle of the stick figures \[m\].
 pub const HEAD_RADIUS_M: f64 = 0.1;
 
 /// Width of the legend column right of every chart [px].
@@ -354,7 +354,7 @@ pub fn plot_stick_figures(data: &StickFigureData, path: &Path) -> Result<(), Plo
 pub struct Series {
     /// Legend label.
     pub label: String,
-    /// Abscissa values (e.g. time [s] or a swept parameter).
+    /// Abscissa values (e.g. time \[s\] or a swept parameter).
     pub x: Vec<f64>,
     /// Ordinate values, same length as `x`.
     pub y: Vec<f64>,
@@ -365,7 +365,7 @@ pub struct Series {
 pub struct Panel {
     /// Panel caption (e.g. "q: angles").
     pub title: String,
-    /// Axis description with unit (e.g. "angle [deg]").
+    /// Axis description with unit (e.g. "angle \[deg\]").
     pub y_label: String,
     /// The curves.
     pub series: Vec<Series>,
@@ -386,7 +386,7 @@ pub struct VerticalMarker {
 pub struct PanelFigure {
     /// Figure caption.
     pub title: String,
-    /// Abscissa description with unit, shared by all panels (e.g. "time [s]").
+    /// Abscissa description with unit, shared by all panels (e.g. "time \[s\]").
     pub x_label: String,
     /// Panels, drawn top to bottom.
     pub panels: Vec<Panel>,

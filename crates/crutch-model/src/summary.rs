@@ -6,13 +6,13 @@ use serde::{Deserialize, Serialize};
 /// The published result of the source paper (spec §6.1). Only stride, cycle
 /// and speed are reported, and that both double-support phases are absent.
 pub mod paper {
-    /// Stride L1 + L2 [m].
+    /// Stride L1 + L2 \[m\].
     pub const STRIDE_M: f64 = 2.01;
-    /// Cycle time T1 + T3 [s].
+    /// Cycle time T1 + T3 \[s\].
     pub const CYCLE_S: f64 = 2.04;
     /// Average speed [m/s].
     pub const SPEED_M_PER_S: f64 = 0.99;
-    /// Duration of each double-support phase [s]: absent (direct transitions).
+    /// Duration of each double-support phase \[s\]: absent (direct transitions).
     pub const DOUBLE_SUPPORT_S: f64 = 0.0;
 }
 
@@ -27,7 +27,7 @@ pub struct MeshStep {
     pub objective: f64,
     /// Interior-point iterations on this mesh.
     pub iterations: usize,
-    /// Wall time of this mesh's solve [s].
+    /// Wall time of this mesh's solve \[s\].
     pub seconds: f64,
     /// |J − J_prev| / |J| against the previous mesh (`None` for the first).
     pub relative_change: Option<f64>,
@@ -44,29 +44,29 @@ pub struct Summary {
     pub checks_passed: bool,
     /// Objective J = ∫τ² dt / (L1 + L2) [N² m s / m].
     pub objective: f64,
-    /// Stride L1 + L2 [m].
+    /// Stride L1 + L2 \[m\].
     pub stride_length_m: f64,
-    /// Cycle time, sum of the phase durations [s].
+    /// Cycle time, sum of the phase durations \[s\].
     pub cycle_time_s: f64,
     /// Average speed stride / cycle [m/s].
     pub speed_m_per_s: f64,
-    /// [L1 (crutch step), L2 (foot step)] [m].
+    /// [L1 (crutch step), L2 (foot step)] \[m\].
     pub step_lengths_m: [f64; 2],
     /// Names of the phases, in order (e.g. "stance-on-feet").
     pub phase_names: Vec<String>,
-    /// Durations of the phases, in order [s].
+    /// Durations of the phases, in order \[s\].
     pub phase_durations_s: Vec<f64>,
     /// max |τ| over the cycle (fine resampling) [N m].
     pub peak_shoulder_moment_nm: f64,
-    /// Kinetic energy lost in each impact, in event order (positive = lost) [J].
+    /// Kinetic energy lost in each impact, in event order (positive = lost) \[J\].
     pub impact_energy_loss_j: Vec<f64>,
-    /// Net shoulder work over the cycle [J].
+    /// Net shoulder work over the cycle \[J\].
     pub shoulder_work_j: f64,
     /// Relative work–energy residual |∮τ(σ̇ − φ̇)dt − Σ losses| / Σ losses (spec §5.8 item 4).
     pub work_energy_residual: f64,
     /// Interior-point iterations, summed over the continuation.
     pub iterations: usize,
-    /// Wall time of all solves [s].
+    /// Wall time of all solves \[s\].
     pub solve_seconds: f64,
     /// Intervals per phase of the final mesh.
     pub nodes: usize,
@@ -78,12 +78,12 @@ pub struct Summary {
     pub formulation: String,
     /// Prescribed speed, if any [m/s].
     pub prescribed_speed_m_per_s: Option<f64>,
-    /// Prescribed stride, if any [m].
+    /// Prescribed stride, if any \[m\].
     pub prescribed_stride_m: Option<f64>,
     /// Bounds active at the solution (e.g. "L2 lower"), as reported by the solve.
     pub active_bounds: Vec<String>,
     /// Contact-implicit statement (`gait.contact_implicit_epsilon`) only:
-    /// per phase, the double support found inside it [s].
+    /// per phase, the double support found inside it \[s\].
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub double_support_s: Vec<f64>,
     /// Contact-implicit statement only: per phase, the normal impulse

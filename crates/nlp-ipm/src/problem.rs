@@ -38,7 +38,7 @@ pub trait NlpProblem {
     fn jacobian_values(&self, x: &[f64], values: &mut [f64]);
     /// (row, col) with row >= col: lower triangle of the Lagrangian Hessian.
     fn hessian_structure(&self) -> Vec<(usize, usize)>;
-    /// obj_factor * ∇²f(x) + Σ lambda[i] ∇²g_i(x), in hessian_structure order.
+    /// obj_factor * ∇²f(x) + Σ lambda\[i\] ∇²g_i(x), in hessian_structure order.
     fn hessian_values(&self, x: &[f64], obj_factor: f64, lambda: &[f64], values: &mut [f64]);
 
     /// Starting multipliers for a warm start: constraint multipliers λ

@@ -230,7 +230,7 @@ impl SlotMap {
 impl OcpNlp {
     /// Transcribe `problem` on `meshes` (one per phase) with `scheme`.
     /// Variables start at the midpoint-style default guess; set a guess with
-    /// [`OcpNlp::set_initial_guess`].
+    /// [`OcpNlp::set_starting_point`].
     #[allow(clippy::needless_range_loop)]
     pub fn new(
         problem: &Problem,

@@ -24,19 +24,19 @@
 //! Environment switches:
 //! - start of the first step: `BUILT=1` assembles the guess from two solved
 //!   double supports (`DS1_TH`, `DS1_THD`, `DS2_TH`, `DS2_THD`: end angle
-//!   [deg] and rate of their guesses; `T1`, `T3`: single-support durations);
+//!   \[deg\] and rate of their guesses; `T1`, `T3`: single-support durations);
 //!   `COLD=1` uses the style's key-pose guess; otherwise the guess is the
 //!   two-phase optimum;
 //! - solver and problem: `ADAPTIVE=1` (adaptive μ), `MU_INIT`, `MAXIT`, `KB=1` (the
 //!   keep-both impact touchdown), `GUESS_DS` (double-support guess
 //!   duration), `CLOSURE` (cycle-closure tolerance for all steps), `SS_MIN`
 //!   (lower single-support duration bound), `L1_MIN`, `L2_MIN` (lower
-//!   step-length bounds [m]);
+//!   step-length bounds \[m\]);
 //! - `CHAIN=1` builds the guess by solving the phases one by one (DS1
 //!   alone, the swing from its lift-off, DS2 from the swing's end, the stance
-//!   between them with both ends fixed; `DS1_START_MAX` [deg] bounds the
+//!   between them with both ends fixed; `DS1_START_MAX` \[deg\] bounds the
 //!   first double support's initial θ); `FORWARD=1` chains from a free
-//!   stance instead (`FWD_THMIN`: lower bound of its final θ [deg], −3);
+//!   stance instead (`FWD_THMIN`: lower bound of its final θ \[deg\], −3);
 //! - `MODES` = two letters `f`|`e`: the assembly modes (shoulder flexed or
 //!   extended) of DS1 and DS2 (default `ff`);
 //! - `PENALTY` = comma-separated ρ per step: the cycle closure rows are
@@ -46,20 +46,20 @@
 //! - `BACKSIM=1`: the guess is the two double supports alone plus the
 //!   single supports simulated backward in time from their starts (`BS_ACC`
 //!   upward acceleration of the touching contact [m/s²], `BS_T1`, `BS_T3`
-//!   durations [s]);
+//!   durations \[s\]);
 //! - `HALF=1` (stance → DS1) or `HALF=2` (swing → DS2): one single support
 //!   with a free start, its soft touchdown and the double support to its
 //!   lift-off, as one problem (`HALF_TH`, `HALF_THD`: guess of the double
-//!   support's end angle [deg] and rate);
-//! - `GUESS=L1,L2,T1,T3`: the key-pose guess's step lengths [m] and
-//!   single-support durations [s] (with `COLD=1`);
+//!   support's end angle \[deg\] and rate);
+//! - `GUESS=L1,L2,T1,T3`: the key-pose guess's step lengths \[m\] and
+//!   single-support durations \[s\] (with `COLD=1`);
 //! - `GAPFIRST=1`: the first step starts from the touchdown-gap stage
 //!   (`StyleOptions::minimize_touchdown_gap`) solved from the key-pose guess;
 //! - `CASADI=FILE`: the first step starts from a solution of
 //!   `benches/casadi_four_phase.py` (with `NDS`, N matching its mesh or not);
 //! - `HOMOTOPY=K`: after the steps, close the cycle by a homotopy on the
 //!   last step's closure gap in K steps (`HOM_DS_MAX`, `HOM_SS_MAX`: upper
-//!   duration bounds [s] of that stage);
+//!   duration bounds \[s\] of that stage);
 //! - `PL=k`: the solver's print level (0);
 //! - `TRAP=1`: trapezoidal transcription;
 //! - `LIFT=step`: lift-offs by a moment step (`gait.lift_off = "moment-step"`);
@@ -778,7 +778,7 @@ impl ocp_core::BoundaryFunction for ClosureTarget {
     }
 }
 
-/// Angles [deg] and rates [deg/s] (σ, φ, θ) at the start and end of every
+/// Angles \[deg\] and rates [deg/s] (σ, φ, θ) at the start and end of every
 /// phase of a result.
 fn print_phase_ends(model: &CrutchModel, r: &crutch_model::gait::GaitResult) {
     let s = &r.solution;
@@ -1020,7 +1020,7 @@ fn admissible_maps(m: &CrutchModel, cfg: &RunConfig, l1: f64, l2: f64) {
 
 /// In a double support at leg angle `th`, the (θ̇², τ) for which the
 /// `open` contact's force vanishes (two equations, affine in θ̇² and τ), and
-/// the other contact's force [N] there. `None` if the four-bar does not
+/// the other contact's force \[N\] there. `None` if the four-bar does not
 /// close.
 fn zero_force_state(
     m: &CrutchModel,
@@ -1629,7 +1629,7 @@ fn swing_and_ds2(
     Some((sw, d2, l2))
 }
 
-/// A single-support `phase` alone, with L1 and L2 in the given ranges [m]:
+/// A single-support `phase` alone, with L1 and L2 in the given ranges \[m\]:
 /// the problem, the phase's layout and its index.
 fn single_support_problem(
     model: &Arc<CrutchModel>,
@@ -2046,7 +2046,7 @@ fn half_cycle(
 /// the index-1 dynamics, constant τ chosen so that the touching-down
 /// contact's vertical acceleration is `BS_ACC` [m/s², 3] upward at
 /// touchdown, so it approaches the floor from above and arrives at rest).
-/// Durations `BS_T1`, `BS_T3` [s] (0.3). The two lift-off seams do not
+/// Durations `BS_T1`, `BS_T3` \[s\] (0.3). The two lift-off seams do not
 /// match; everything else of the guess is dynamically consistent.
 fn backsim_guess(
     model: &Arc<CrutchModel>,

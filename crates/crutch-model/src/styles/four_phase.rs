@@ -404,11 +404,11 @@ impl FourPhase {
 /// ends at `theta_end_rad` with rate `thetad_rad_per_s`, over `duration_s`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DoubleSupportGuess {
-    /// Leg angle θ at the end [rad].
+    /// Leg angle θ at the end \[rad\].
     pub theta_end_rad: f64,
     /// Constant leg rate θ̇ [rad/s].
     pub thetad_rad_per_s: f64,
-    /// Duration [s].
+    /// Duration \[s\].
     pub duration_s: f64,
 }
 
@@ -579,7 +579,7 @@ pub fn solved_phase_guess(sol: &ocp_core::Solution, k: usize) -> ocp_core::Phase
 /// `sigmadd`, `phidd`, `thetadd`, `lambda_x`, `lambda_y` in single support;
 /// `thetadd`, `lambda_Fx`, `lambda_Fy`, `lambda_Tx`, `lambda_Ty` in double
 /// support, put here in the layout's contact order), `"durations_s"` (4),
-/// `"L1"`, `"L2"` [m]. The samples (nodes and midpoints) are interpolated
+/// `"L1"`, `"L2"` \[m\]. The samples (nodes and midpoints) are interpolated
 /// onto `gp`'s mesh, whatever its size. Errors name the missing key.
 pub fn guess_from_reference_json(gp: &GaitProblem, text: &str) -> Result<ProblemGuess, StyleError> {
     use ocp_core::{PhaseGuess, Trajectory};

@@ -87,7 +87,7 @@ pub struct StyleOptions {
     pub bounds: Bounds,
     /// Prescribed average speed (L1 + L2)/(ΣT) [m/s].
     pub prescribed_speed_m_per_s: Option<f64>,
-    /// Prescribed stride L1 + L2 [m].
+    /// Prescribed stride L1 + L2 \[m\].
     pub prescribed_stride_m: Option<f64>,
     /// Four-phase style: how double support is entered at the strikes.
     pub touchdown: crate::config::TouchdownKind,
@@ -101,7 +101,7 @@ pub struct StyleOptions {
     /// support.
     pub double_support_modes: [crate::config::AssemblyMode; 2],
     /// Four-phase: allowed mismatch of the cycle-closing lift-off's angle
-    /// [rad] and rate [rad/s] continuity rows (0: a periodic gait). A
+    /// \[rad\] and rate [rad/s] continuity rows (0: a periodic gait). A
     /// continuation aid for finding a first periodic solution.
     pub cycle_closure_tolerance: f64,
     /// Four-phase: the same allowance for the feet's lift-off at the end of
@@ -130,7 +130,7 @@ pub struct StyleOptions {
     pub impulse_friction: bool,
     /// Optional τ continuity across the cycle τ1(0) = τ_last(T) (spec §5.7; off).
     pub tau_periodic: bool,
-    /// Relaxation δ of the clearance `y ≥ −δ` of the swinging contact [m]
+    /// Relaxation δ of the clearance `y ≥ −δ` of the swinging contact \[m\]
     /// (default 0: the exact constraint). The clearance is imposed on the
     /// interior collocation points only (spec §3.4): at the two end points,
     /// where the contact is on the floor by the events, a static-parameter
@@ -141,15 +141,15 @@ pub struct StyleOptions {
     pub clearance_relaxation_m: f64,
     /// Factor on J in the NLP objective (spec §5.6: 1e-4); J is reported unscaled.
     pub cost_scale: f64,
-    /// Initial guess: crutch step L1 [m] (spec §5.7: 1.0).
+    /// Initial guess: crutch step L1 \[m\] (spec §5.7: 1.0).
     pub guess_l1_m: f64,
-    /// Initial guess: body step L2 [m] (1.0).
+    /// Initial guess: body step L2 \[m\] (1.0).
     pub guess_l2_m: f64,
-    /// Initial guess: stance duration T1 [s] (1.0).
+    /// Initial guess: stance duration T1 \[s\] (1.0).
     pub guess_t1_s: f64,
-    /// Initial guess: swing duration T3 [s] (1.0).
+    /// Initial guess: swing duration T3 \[s\] (1.0).
     pub guess_t3_s: f64,
-    /// Initial guess: double-support durations T2, T4 [s] (four-phase; 0.05).
+    /// Initial guess: double-support durations T2, T4 \[s\] (four-phase; 0.05).
     pub guess_double_support_s: f64,
 }
 
@@ -633,7 +633,7 @@ pub fn add_contact_phase(
     Ok(problem.add_phase(ph))
 }
 
-/// Key poses of the initial guess (spec §5.7) as angles `[σ, φ, θ]` [rad].
+/// Key poses of the initial guess (spec §5.7) as angles `[σ, φ, θ]` \[rad\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KeyPoses {
     /// A: start of ph1 (after foot strike), feet at 0, crutch tips at −L2.

@@ -35,7 +35,7 @@ pub enum FloorPoint {
 }
 
 impl FloorPoint {
-    /// The x coordinate [m] from the static parameters `p = [L1, L2, …]`.
+    /// The x coordinate \[m\] from the static parameters `p = [L1, L2, …]`.
     pub fn x<D: DualNum<Primitive = f64> + Copy>(self, p: &[D]) -> D {
         match self {
             FloorPoint::Origin => D::zero(),
@@ -163,7 +163,7 @@ impl Layout {
         (q, v)
     }
 
-    /// Like [`Layout::q_v`], with the four-bar's closure margin `h²` [m²] of
+    /// Like [`Layout::q_v`], with the four-bar's closure margin `h²` \[m²\] of
     /// [`CrutchModel::four_bar_pose`] (distance² of the shoulder from the
     /// hip → tip line; must stay positive); `None` for other layouts.
     pub fn q_v_margin<D: DualNum<Primitive = f64> + Copy>(
@@ -394,11 +394,11 @@ pub struct FrictionCone {
 pub struct ReleaseWindow {
     /// Index of the contact in the layout's contacts.
     pub contact: usize,
-    /// Index in `p` of the copy of the phase duration [s].
+    /// Index in `p` of the copy of the phase duration \[s\].
     pub param: usize,
-    /// Offset at the end point [N].
+    /// Offset at the end point \[N\].
     pub offset: f64,
-    /// Lower bound of the contact's normal force on the other points [N]
+    /// Lower bound of the contact's normal force on the other points \[N\]
     /// (the `lambda_y_body_weights` lower bound, 0 by default).
     pub normal_lower: f64,
 }
@@ -435,7 +435,7 @@ impl PhaseFunction for FrictionCone {
     }
 }
 
-/// Joint angles `[θ − φ (hip flexion), σ − φ (shoulder flexion)]` [rad], and for
+/// Joint angles `[θ − φ (hip flexion), σ − φ (shoulder flexion)]` \[rad\], and for
 /// the partitioned formulation also `[x, y, ẋ, ẏ]` (dependent coordinates);
 /// for a four-bar also `[σ, φ, σ̇, φ̇, h²]` (the dependent angles and rates,
 /// and the closure margin of [`Layout::q_v_margin`]).
@@ -538,7 +538,7 @@ impl PhaseFunction for PotentialContact {
     }
 }
 
-/// Height of a (swinging) contact point above the floor [m].
+/// Height of a (swinging) contact point above the floor \[m\].
 pub struct Clearance {
     /// Context.
     pub ctx: Ctx,
@@ -551,7 +551,7 @@ pub struct Clearance {
     /// contact is on the floor by the events) get the height offset
     /// `endpoint_offset`, so the inequality is imposed on interior points only.
     pub duration_param: Option<usize>,
-    /// Offset added at the two end points [m].
+    /// Offset added at the two end points \[m\].
     pub endpoint_offset: f64,
 }
 
@@ -744,7 +744,7 @@ pub struct TransitionOptions {
     /// minimises δ. `None`: the constant.
     pub touchdown_gap: Option<usize>,
     /// Velocity-continuous transitions (soft strikes, lift-offs): each
-    /// continuity row (angles [rad], rates [rad/s]) may be off by up to this
+    /// continuity row (angles \[rad\], rates [rad/s]) may be off by up to this
     /// much (0: exact). A continuation aid only; a solution with a positive
     /// value is not a gait.
     pub continuity_tolerance: f64,
@@ -1100,7 +1100,7 @@ impl BoundaryFunction for Transition {
     }
 }
 
-/// The force `λ` [N] of one contact at a phase endpoint (2 outputs): the
+/// The force `λ` \[N\] of one contact at a phase endpoint (2 outputs): the
 /// event's single endpoint's algebraics `z[offset..offset + 2]`, with
 /// `offset` = [`Layout::num_accels`] + 2 × (index of the contact in the
 /// layout). For boundary conditions on contact forces (e.g. a double
@@ -1147,7 +1147,7 @@ pub struct Prescribed {
     pub phases: usize,
     /// Speed [m/s] (if `Some`).
     pub speed: Option<f64>,
-    /// Stride [m] (if `Some`).
+    /// Stride \[m\] (if `Some`).
     pub stride: Option<f64>,
 }
 
