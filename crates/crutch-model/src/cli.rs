@@ -91,6 +91,10 @@ pub struct SweepArgs {
     /// Print each point's solver iteration log (interleaved across chains).
     #[arg(long)]
     pub verbose: bool,
+    /// Start afresh: discard the progress file (sweep.jsonl) of an
+    /// interrupted run of this sweep instead of resuming it.
+    #[arg(long)]
+    pub restart: bool,
 }
 
 impl CommonArgs {
@@ -426,6 +430,51 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
     if !args.verbose {
         base.solver.print_level = 0;
     }
+    // each finished point goes to sweep.jsonl as it completes; a rerun of
+    // the same sweep into the same directory skips the points recorded there
+    let progress_path = cfg.output.dir.join(crate::sweep::ProgressFile::NAME);
+    if args.restart
+        && let Err(e) = std::fs::remove_file(&progress_path)
+        && e.kind() != std::io::ErrorKind::NotFound
+    {
+        eprintln!("error: cannot remove {}: {e}", progress_path.display());
+        return EXIT_OUTPUT_FAILED;
+    }
+    let mut identity = cfg.clone();
+    identity.output.dir = PathBuf::new();
+    identity.solver.print_level = 0;
+    let header = crate::sweep::ProgressHeader {
+        params: args.params.clone(),
+        base: toml::to_string(&identity).unwrap_or_default(),
+    };
+    let (progress_file, finished) = match crate::sweep::ProgressFile::open(&cfg.output.dir, &header)
+    {
+        Ok(p) => p,
+        Err(e @ crate::sweep::ProgressError::OtherSweep { .. }) => {
+            eprintln!("error: {e}");
+            return EXIT_BAD_CONFIG;
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_OUTPUT_FAILED;
+        }
+    };
+    if !finished.is_empty() {
+        println!(
+            "resuming: {} of {} points already finished in {}",
+            finished.len(),
+            total,
+            progress_path.display()
+        );
+    }
+    let append_failed = std::sync::atomic::AtomicBool::new(false);
+    let on_row = |row: &crate::sweep::SweepRow| {
+        if let Err(e) = progress_file.append(row)
+            && !append_failed.swap(true, std::sync::atomic::Ordering::Relaxed)
+        {
+            eprintln!("error: {e}");
+        }
+    };
     println!(
         "crutch-model sweep: {} points over {}",
         total,
@@ -436,7 +485,14 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
             .join(" × ")
     );
     let pb = crate::sweep::progress_bar(total as u64 + 1);
-    let rows = match crate::sweep::run(&base, &args.params, &GaitPointSolver, Some(&pb)) {
+    let rows = match crate::sweep::run_resuming(
+        &base,
+        &args.params,
+        &GaitPointSolver,
+        Some(&pb),
+        &finished,
+        &on_row,
+    ) {
         Ok(r) => r,
         Err(e) => {
             pb.abandon();
@@ -446,7 +502,11 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
     };
     pb.finish_and_clear();
     let dir = &cfg.output.dir;
-    let mut code = EXIT_OK;
+    let mut code = if append_failed.load(std::sync::atomic::Ordering::Relaxed) {
+        EXIT_OUTPUT_FAILED
+    } else {
+        EXIT_OK
+    };
     let mut report = |what: &Path, r: Result<(), String>| match r {
         Ok(()) => println!("  wrote {}", what.display()),
         Err(e) => {

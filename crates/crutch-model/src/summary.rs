@@ -16,6 +16,29 @@ pub mod paper {
     pub const DOUBLE_SUPPORT_S: f64 = 0.0;
 }
 
+/// serde_json writes a non-finite number as `null`; these read `null` back
+/// as NaN, so that the summary of a failed solve (NaN numbers) round-trips
+/// through JSON (the sweep's progress file is read back on resume).
+mod nan_from_null {
+    use serde::{Deserialize, Deserializer};
+
+    pub fn f64<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
+
+    pub fn vec<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        Ok(Vec::<Option<f64>>::deserialize(d)?
+            .into_iter()
+            .map(|v| v.unwrap_or(f64::NAN))
+            .collect())
+    }
+
+    pub fn pair<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+        let [a, b] = <[Option<f64>; 2]>::deserialize(d)?;
+        Ok([a.unwrap_or(f64::NAN), b.unwrap_or(f64::NAN)])
+    }
+}
+
 /// One mesh of the continuation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MeshStep {
@@ -24,10 +47,12 @@ pub struct MeshStep {
     /// Solver status on this mesh.
     pub status: String,
     /// Objective J on this mesh [N² m s / m].
+    #[serde(deserialize_with = "nan_from_null::f64")]
     pub objective: f64,
     /// Interior-point iterations on this mesh.
     pub iterations: usize,
     /// Wall time of this mesh's solve \[s\].
+    #[serde(deserialize_with = "nan_from_null::f64")]
     pub seconds: f64,
     /// |J − J_prev| / |J| against the previous mesh (`None` for the first).
     pub relative_change: Option<f64>,
@@ -43,30 +68,41 @@ pub struct Summary {
     /// True if every post-check of spec §5.8 passed.
     pub checks_passed: bool,
     /// Objective J = ∫τ² dt / (L1 + L2) [N² m s / m].
+    #[serde(deserialize_with = "nan_from_null::f64")]
     pub objective: f64,
     /// Stride L1 + L2 \[m\].
+    #[serde(deserialize_with = "nan_from_null::f64")]
     pub stride_length_m: f64,
     /// Cycle time, sum of the phase durations \[s\].
+    #[serde(deserialize_with = "nan_from_null::f64")]
     pub cycle_time_s: f64,
     /// Average speed stride / cycle [m/s].
+    #[serde(deserialize_with = "nan_from_null::f64")]
     pub speed_m_per_s: f64,
     /// [L1 (crutch step), L2 (foot step)] \[m\].
+    #[serde(deserialize_with = "nan_from_null::pair")]
     pub step_lengths_m: [f64; 2],
     /// Names of the phases, in order (e.g. "stance-on-feet").
     pub phase_names: Vec<String>,
     /// Durations of the phases, in order \[s\].
+    #[serde(deserialize_with = "nan_from_null::vec")]
     pub phase_durations_s: Vec<f64>,
     /// max |τ| over the cycle (fine resampling) [N m].
+    #[serde(deserialize_with = "nan_from_null::f64")]
     pub peak_shoulder_moment_nm: f64,
     /// Kinetic energy lost in each impact, in event order (positive = lost) \[J\].
+    #[serde(deserialize_with = "nan_from_null::vec")]
     pub impact_energy_loss_j: Vec<f64>,
     /// Net shoulder work over the cycle \[J\].
+    #[serde(deserialize_with = "nan_from_null::f64")]
     pub shoulder_work_j: f64,
     /// Relative work–energy residual |∮τ(σ̇ − φ̇)dt − Σ losses| / Σ losses (spec §5.8 item 4).
+    #[serde(deserialize_with = "nan_from_null::f64")]
     pub work_energy_residual: f64,
     /// Interior-point iterations, summed over the continuation.
     pub iterations: usize,
     /// Wall time of all solves \[s\].
+    #[serde(deserialize_with = "nan_from_null::f64")]
     pub solve_seconds: f64,
     /// Intervals per phase of the final mesh.
     pub nodes: usize,
@@ -84,11 +120,19 @@ pub struct Summary {
     pub active_bounds: Vec<String>,
     /// Contact-implicit statement (`gait.contact_implicit_epsilon`) only:
     /// per phase, the double support found inside it \[s\].
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "nan_from_null::vec"
+    )]
     pub double_support_s: Vec<f64>,
     /// Contact-implicit statement only: per phase, the normal impulse
     /// ∫λy dt of the potential contact [N s].
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "nan_from_null::vec"
+    )]
     pub potential_impulse_n_s: Vec<f64>,
     /// The meshes of the continuation.
     pub mesh_history: Vec<MeshStep>,
@@ -346,6 +390,21 @@ mod tests {
             .unwrap();
         assert!(l.contains("0.020") && l.trim_end().ends_with("0.00"), "{l}");
         assert!(!t.contains("absent (two-phase"));
+    }
+
+    #[test]
+    fn a_summary_with_nan_numbers_round_trips_through_json() {
+        let mut s = example();
+        s.objective = f64::NAN;
+        s.step_lengths_m = [f64::NAN, 0.2];
+        s.phase_durations_s = vec![1.0, f64::NAN];
+        s.double_support_s = vec![f64::NAN, 0.0];
+        let text = serde_json::to_string(&s).unwrap();
+        assert!(text.contains("\"objective\":null"), "{text}");
+        let back: crate::summary::Summary = serde_json::from_str(&text).unwrap();
+        assert!(back.objective.is_nan() && back.step_lengths_m[0].is_nan());
+        assert!(back.phase_durations_s[1].is_nan() && back.double_support_s[0].is_nan());
+        assert_eq!(serde_json::to_string(&back).unwrap(), text);
     }
 
     #[test]

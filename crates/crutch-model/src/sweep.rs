@@ -235,6 +235,32 @@ pub fn run<S: PointSolver>(
     solver: &S,
     progress: Option<&ProgressBar>,
 ) -> Result<Vec<SweepRow>, ConfigError> {
+    run_resuming(base, params, solver, progress, &Finished::new(), &|_| {})
+}
+
+/// The points of a sweep already solved, by their parameter values (see
+/// [`point_key`]).
+pub type Finished = std::collections::HashMap<Vec<u64>, SweepRow>;
+
+/// The key of a point in [`Finished`]: the bit patterns of its values.
+pub fn point_key(values: &[f64]) -> Vec<u64> {
+    values.iter().map(|v| v.to_bits()).collect()
+}
+
+/// [`run`], skipping the points in `finished` (their rows are returned as
+/// they are) and calling `on_row` with each newly solved point as soon as
+/// it is done (from the solving thread), so that a caller can record
+/// progress incrementally. A chain whose pivot is finished starts its other
+/// points from the base solution; the base is not solved if every point is
+/// finished.
+pub fn run_resuming<S: PointSolver>(
+    base: &RunConfig,
+    params: &[ParamRange],
+    solver: &S,
+    progress: Option<&ProgressBar>,
+    finished: &Finished,
+    on_row: &(dyn Fn(&SweepRow) + Sync),
+) -> Result<Vec<SweepRow>, ConfigError> {
     check_grid(params)?;
     for p in params {
         if base.value_at(&p.path).is_none() {
@@ -278,10 +304,30 @@ pub fn run<S: PointSolver>(
     // every chain's pivot, so that the whole sweep continues from the base
     // optimum (the problem is multimodal: cold starts at other parameter
     // values can land in other local optima).
-    let (_, base_warm) = solve_one(base, &[], &[], usize::MAX, solver, None);
+    let grid_done = combos.iter().all(|rest| {
+        first.iter().all(|&v| {
+            let mut values = vec![v];
+            values.extend_from_slice(rest);
+            finished.contains_key(&point_key(&values))
+        })
+    });
+    let base_warm = if grid_done {
+        None
+    } else {
+        solve_one(base, &[], &[], usize::MAX, solver, None).1
+    };
     if let Some(pb) = progress {
         pb.inc(1);
     }
+    // a finished point is taken as it is; a new one is solved and reported
+    let solve_or_skip = |values: &[f64], chain: usize, warm: Option<&S::Warm>| {
+        if let Some(row) = finished.get(&point_key(values)) {
+            return (row.clone(), None);
+        }
+        let (row, w) = solve_one(base, params, values, chain, solver, warm);
+        on_row(&row);
+        (row, w)
+    };
     let chains: Vec<Vec<SweepRow>> = combos
         .par_iter()
         .enumerate()
@@ -296,21 +342,15 @@ pub fn run<S: PointSolver>(
                     pb.inc(1);
                 }
             };
-            let (pivot_row, pivot_warm) = solve_one(
-                base,
-                params,
-                &point(pivot),
-                chain,
-                solver,
-                base_warm.as_ref(),
-            );
+            let (pivot_row, pivot_warm) = solve_or_skip(&point(pivot), chain, base_warm.as_ref());
             tick();
+            let chain_warm = pivot_warm.as_ref().or(base_warm.as_ref());
             let branch = |indices: Vec<usize>| {
                 let mut rows = Vec::with_capacity(indices.len());
                 let mut own: Option<S::Warm> = None;
                 for i in indices {
-                    let warm = own.as_ref().or(pivot_warm.as_ref());
-                    let (row, w) = solve_one(base, params, &point(i), chain, solver, warm);
+                    let warm = own.as_ref().or(chain_warm);
+                    let (row, w) = solve_or_skip(&point(i), chain, warm);
                     if w.is_some() {
                         own = w;
                     }
@@ -375,6 +415,127 @@ fn solve_one<S: PointSolver>(
         note: out.note,
     };
     (row, if success { out.warm } else { None })
+}
+
+/// The first line of a sweep's progress file (`sweep.jsonl`): what the
+/// sweep is, so that a resume continues only the same sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ProgressHeader {
+    /// The swept parameters.
+    pub params: Vec<ParamRange>,
+    /// The base configuration, as TOML.
+    pub base: String,
+}
+
+/// The progress file of a sweep: `sweep.jsonl` in the output directory,
+/// append-only, a [`ProgressHeader`] line, then one [`SweepRow`] line per
+/// point as it finishes (each line written by one `write` of a complete
+/// line and flushed, so an interrupted sweep loses at most the point being
+/// written).
+pub struct ProgressFile {
+    file: std::sync::Mutex<std::fs::File>,
+    path: std::path::PathBuf,
+}
+
+/// Errors of opening a sweep's progress file.
+#[derive(Debug, thiserror::Error)]
+pub enum ProgressError {
+    /// The file exists but records another sweep.
+    #[error(
+        "{path} records a different sweep (other parameters or base configuration); remove it or use another --out to start this one"
+    )]
+    OtherSweep {
+        /// The progress file.
+        path: std::path::PathBuf,
+    },
+    /// The file cannot be read or written.
+    #[error("cannot use the sweep progress file {path}: {source}")]
+    Io {
+        /// The progress file.
+        path: std::path::PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+}
+
+impl ProgressFile {
+    /// File name in the output directory.
+    pub const NAME: &'static str = "sweep.jsonl";
+
+    /// Opens `dir/sweep.jsonl` for `header`'s sweep: an existing file of the
+    /// same sweep is continued (its finished points are returned), a new
+    /// one is created with the header. A line that does not parse (the
+    /// last one of an interrupted write) is ignored; its point is solved
+    /// again.
+    pub fn open(dir: &Path, header: &ProgressHeader) -> Result<(Self, Finished), ProgressError> {
+        use std::io::Write;
+        let path = dir.join(Self::NAME);
+        let io = |source| ProgressError::Io {
+            path: path.clone(),
+            source,
+        };
+        let mut finished = Finished::new();
+        let existing = match std::fs::read_to_string(&path) {
+            Ok(t) => Some(t),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(io(e)),
+        };
+        let file = match existing {
+            Some(text) => {
+                let mut lines = text.lines();
+                let same = lines
+                    .next()
+                    .and_then(|l| serde_json::from_str::<ProgressHeader>(l).ok())
+                    .is_some_and(|h| h == *header);
+                if !same {
+                    return Err(ProgressError::OtherSweep { path });
+                }
+                for row in lines.filter_map(|l| serde_json::from_str::<SweepRow>(l).ok()) {
+                    finished.insert(point_key(&row.values), row);
+                }
+                let mut f = std::fs::OpenOptions::new()
+                    .append(true)
+                    .open(&path)
+                    .map_err(io)?;
+                // an interrupted write may have left a partial last line
+                if !text.is_empty() && !text.ends_with('\n') {
+                    f.write_all(b"\n").map_err(io)?;
+                }
+                f
+            }
+            None => {
+                let mut f = std::fs::File::create(&path).map_err(io)?;
+                let line = serde_json::to_string(header).map_err(|e| io(e.into()))?;
+                f.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
+                f.flush().map_err(io)?;
+                f
+            }
+        };
+        Ok((
+            ProgressFile {
+                file: std::sync::Mutex::new(file),
+                path,
+            },
+            finished,
+        ))
+    }
+
+    /// Appends one finished point.
+    pub fn append(&self, row: &SweepRow) -> Result<(), ProgressError> {
+        use std::io::Write;
+        let io = |source| ProgressError::Io {
+            path: self.path.clone(),
+            source,
+        };
+        let mut line = serde_json::to_string(row).map_err(|e| io(e.into()))?;
+        line.push('\n');
+        let mut f = self
+            .file
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        f.write_all(line.as_bytes()).map_err(io)?;
+        f.flush().map_err(io)
+    }
 }
 
 /// A progress bar for `total` points, drawn only when stderr is a terminal.
@@ -781,6 +942,99 @@ mod tests {
         for t in ["objective J", "stride L1+L2", "average speed"] {
             assert!(c.texts.iter().any(|x| x == t), "missing {t}");
         }
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// Each new point is reported as it finishes; a rerun with some points
+    /// finished solves only the others and returns the finished rows as
+    /// they were; with every point finished nothing is solved.
+    #[test]
+    fn a_resumed_sweep_solves_only_the_unfinished_points() {
+        let base = RunConfig::default();
+        let params: Vec<ParamRange> = vec!["model.body_mass_kg=60:80:3".parse().unwrap()];
+        let solver = Analytic {
+            calls: AtomicUsize::new(0),
+        };
+        let reported = std::sync::Mutex::new(Vec::new());
+        let report = |r: &SweepRow| reported.lock().unwrap().push(r.clone());
+        let all = run_resuming(&base, &params, &solver, None, &Finished::new(), &report).unwrap();
+        assert_eq!(solver.calls.load(Ordering::Relaxed), 3 + 1);
+        assert_eq!(reported.lock().unwrap().len(), 3);
+        // 60 kg finished, with a marked objective to see that it is kept
+        let mut kept = all[0].clone();
+        kept.summary.as_mut().unwrap().objective = -1.0;
+        let finished: Finished = [(point_key(&kept.values), kept)].into();
+        solver.calls.store(0, Ordering::Relaxed);
+        reported.lock().unwrap().clear();
+        let again = run_resuming(&base, &params, &solver, None, &finished, &report).unwrap();
+        assert_eq!(solver.calls.load(Ordering::Relaxed), 2 + 1);
+        assert_eq!(again.len(), 3);
+        assert_eq!(again[0].summary.as_ref().unwrap().objective, -1.0);
+        assert_eq!(again[1..], all[1..]);
+        assert_eq!(reported.lock().unwrap().len(), 2);
+        let done: Finished = all
+            .iter()
+            .map(|r| (point_key(&r.values), r.clone()))
+            .collect();
+        solver.calls.store(0, Ordering::Relaxed);
+        let none = run_resuming(&base, &params, &solver, None, &done, &|_| {}).unwrap();
+        assert_eq!(solver.calls.load(Ordering::Relaxed), 0);
+        assert_eq!(none, all);
+    }
+
+    /// The progress file continues the same sweep only, and reads back
+    /// the rows it recorded, NaN numbers included.
+    #[test]
+    fn progress_file_resumes_the_same_sweep_only() {
+        let dir = std::env::temp_dir().join(format!("crutch_progress_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::remove_file(dir.join(ProgressFile::NAME)).ok();
+        let header = ProgressHeader {
+            params: vec!["model.body_mass_kg=60:80:3".parse().unwrap()],
+            base: "base".into(),
+        };
+        let (file, finished) = ProgressFile::open(&dir, &header).unwrap();
+        assert!(finished.is_empty());
+        let mut s = crate::summary::tests_support::example();
+        s.objective = f64::NAN;
+        let row = SweepRow {
+            values: vec![60.0],
+            chain: 0,
+            status: "MaxIterations".into(),
+            success: false,
+            warm_started: true,
+            summary: Some(s),
+            error: None,
+            note: None,
+        };
+        file.append(&row).unwrap();
+        drop(file);
+        // an interrupted write of the next point
+        let path = dir.join(ProgressFile::NAME);
+        let mut text = std::fs::read_to_string(&path).unwrap();
+        text.push_str("{\"values\":[70.0],\"cha");
+        std::fs::write(&path, &text).unwrap();
+        let (file, finished) = ProgressFile::open(&dir, &header).unwrap();
+        assert_eq!(finished.len(), 1);
+        let back = &finished[&point_key(&[60.0])];
+        assert!(back.summary.as_ref().unwrap().objective.is_nan());
+        assert_eq!(back.status, "MaxIterations");
+        file.append(&SweepRow {
+            values: vec![70.0],
+            ..row.clone()
+        })
+        .unwrap();
+        drop(file);
+        let (_, finished) = ProgressFile::open(&dir, &header).unwrap();
+        assert_eq!(finished.len(), 2);
+        let other = ProgressHeader {
+            base: "another base".into(),
+            ..header
+        };
+        assert!(matches!(
+            ProgressFile::open(&dir, &other),
+            Err(ProgressError::OtherSweep { .. })
+        ));
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -643,3 +643,71 @@ fn outputs_replace_previous_ones_atomically() {
     assert!(leftovers.is_empty(), "{leftovers:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A sweep records each finished point in sweep.jsonl as it completes; run
+/// again into the same directory it skips the recorded points (a recorded
+/// value marked here shows up unchanged in sweep.csv), solves the rest,
+/// and a different sweep into the same directory is refused.
+#[test]
+fn sweep_resumes_by_skipping_finished_points() {
+    let dir = tmpdir("resume");
+    let sweep = |param: &str, extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "--param",
+            param,
+            "--nodes",
+            "4",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        run(&args)
+    };
+    let param = "model.body_mass_kg=60:80:2";
+    let out = sweep(param, &[]);
+    assert!(
+        matches!(out.status.code(), Some(0) | Some(1)),
+        "{}",
+        text(&out.stderr)
+    );
+    let progress = dir.join("sweep.jsonl");
+    let lines: Vec<String> = std::fs::read_to_string(&progress)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
+    assert_eq!(lines.len(), 1 + 2, "header and one line per point");
+    // as if interrupted after the first point, whose objective is marked
+    let mut first: serde_json::Value = serde_json::from_str(&lines[1]).unwrap();
+    first["summary"]["objective"] = serde_json::json!(123456.5);
+    first["status"] = serde_json::json!("Success");
+    first["success"] = serde_json::json!(true);
+    std::fs::write(&progress, format!("{}\n{}\n", lines[0], first)).unwrap();
+    let out = sweep(param, &[]);
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("resuming: 1 of 2 points already finished"),
+        "{stdout}"
+    );
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(csv.contains(",123456.5,"), "{csv}");
+    let n = std::fs::read_to_string(&progress).unwrap().lines().count();
+    assert_eq!(n, 3, "the resumed point was appended");
+    let out = sweep("model.body_mass_kg=60:90:2", &[]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("different sweep"));
+    let out = sweep("model.body_mass_kg=60:90:2", &["--restart"]);
+    assert!(
+        matches!(out.status.code(), Some(0) | Some(1)),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(
+        !std::fs::read_to_string(dir.join("sweep.csv"))
+            .unwrap()
+            .contains("123456.5")
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
