@@ -210,6 +210,9 @@ pub const HIP_FRAC: (f64, f64) = (0.40, 0.65);
 pub const WRIST_FRAC: (f64, f64) = (0.35, 0.60);
 /// See [`SHOULDER_FRAC`].
 pub const ANKLE_FRAC: (f64, f64) = (0.01, 0.10);
+/// Largest mass \[kg\] of one crutch or one KAFO (catalogue devices weigh
+/// 0.5–3 kg).
+pub const DEVICE_MASS_KG: f64 = 20.0;
 /// Knee flexion range \[deg\] (0 = straight; the knee cannot hyperextend far
 /// nor flex past about 140°).
 pub const KNEE_ANGLE_DEG: (f64, f64) = (0.0, 140.0);
@@ -331,16 +334,16 @@ impl CrutchParameters {
             "segment mass fractions (2 arms + trunk + 2 legs) summing to at most 1",
         )?;
         check(
-            p.crutch_mass_kg >= 0.0,
+            (0.0..=DEVICE_MASS_KG).contains(&p.crutch_mass_kg),
             "crutch_mass_kg",
             p.crutch_mass_kg,
-            "a non-negative mass in kg",
+            "the mass of one crutch, 0 to 20 kg",
         )?;
         check(
-            p.kafo_mass_kg >= 0.0,
+            (0.0..=DEVICE_MASS_KG).contains(&p.kafo_mass_kg),
             "kafo_mass_kg",
             p.kafo_mass_kg,
-            "a non-negative mass in kg",
+            "the mass of one orthosis, 0 to 20 kg",
         )?;
         check(
             p.crutch_shortening_m > 0.0,

@@ -483,6 +483,7 @@ fn physically_meaningless_values_are_refused_naming_the_field() {
     bad_config("[model]\nknee_angle_deg = 200.0\n", "model.knee_angle_deg");
     bad_config("[model]\nbody_mass_kg = 1e-300\n", "model.body_mass_kg");
     bad_config("[model]\nheight_m = 1e10\n", "model.height_m");
+    bad_config("[model]\nkafo_mass_kg = 1e10\n", "model.kafo_mass_kg");
     bad_config("[output]\ndir = \"\"\n", "output.dir");
     let (out, dir) = run_with_config("hip_frac", "[model]\nhip_height_frac = 0.9\n", &[]);
     assert_exit_2_naming(&out, "model.hip_height_frac", "hip_height_frac = 0.9");
