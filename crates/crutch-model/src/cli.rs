@@ -91,8 +91,9 @@ pub struct SweepArgs {
     /// Print each point's solver iteration log (interleaved across chains).
     #[arg(long)]
     pub verbose: bool,
-    /// Start afresh: discard the progress file (sweep.jsonl) of an
-    /// interrupted run of this sweep instead of resuming it.
+    /// Start afresh: discard the progress file (sweep.jsonl) in the output
+    /// directory, of an interrupted run of this sweep or of another sweep,
+    /// instead of resuming from it.
     #[arg(long)]
     pub restart: bool,
 }
@@ -297,10 +298,10 @@ pub fn run_single(cfg: &RunConfig) -> (u8, Summary) {
             );
         }
         Err(e) => {
-            let status = match &e {
-                GaitError::Param(_) | GaitError::Settings { .. } => "InvalidConfig",
-                GaitError::Style(_) => "StyleError",
-                GaitError::Ocp(_) => "OcpError",
+            let status = if matches!(e, GaitError::Style(_)) {
+                "StyleError"
+            } else {
+                "OcpError"
             };
             eprintln!("error: the problem could not be solved: {e}");
             let s = failed_summary(status, &e.to_string(), cfg);
