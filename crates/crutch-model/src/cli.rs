@@ -82,6 +82,7 @@ pub enum Command {
 
 /// Options of `crutch-model sweep`.
 #[derive(Debug, Clone, Args)]
+#[command(subcommand_negates_reqs = true)]
 pub struct SweepArgs {
     /// A numeric config key and its range, e.g. model.crutch_shortening_m=0.02:0.06:5
     /// (dotted path into the TOML tree; a number indexes an array, e.g.
@@ -96,6 +97,30 @@ pub struct SweepArgs {
     /// instead of resuming from it.
     #[arg(long)]
     pub restart: bool,
+    /// Solve one slice of the grid: the chains K, K+N, K+2N, … (K from 1),
+    /// e.g. one task of a batch array job; `sweep merge` joins the shards'
+    /// output directories.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<crate::sweep::Shard>,
+    /// `merge`: join the outputs of the shards of one sweep.
+    #[command(subcommand)]
+    pub action: Option<SweepAction>,
+}
+
+/// Subcommands of `crutch-model sweep`.
+#[derive(Debug, Clone, Subcommand)]
+pub enum SweepAction {
+    /// Join the shards of one sweep (their --out directories, each with its
+    /// sweep.jsonl) into sweep.csv, sweep.svg and sweep.json in --out.
+    Merge(MergeArgs),
+}
+
+/// Options of `crutch-model sweep merge`.
+#[derive(Debug, Clone, Args)]
+pub struct MergeArgs {
+    /// The shards' output directories.
+    #[arg(required = true, value_name = "SHARD_DIR")]
+    pub dirs: Vec<PathBuf>,
 }
 
 impl CommonArgs {
@@ -420,13 +445,15 @@ impl PointSolver for GaitPointSolver {
 /// for a bad parameter or grid (before any solve), [`EXIT_OUTPUT_FAILED`]
 /// if a file could not be written.
 pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
-    let total = match crate::sweep::check_grid(&args.params) {
+    let grid = match crate::sweep::check_grid(&args.params) {
         Ok(n) => n,
         Err(e) => {
             eprintln!("error: {e}");
             return EXIT_BAD_CONFIG;
         }
     };
+    let shard = args.shard.unwrap_or(crate::sweep::Shard::ALL);
+    let total = shard.points(&args.params);
     let mut base = cfg.clone();
     if !args.verbose {
         base.solver.print_level = 0;
@@ -447,6 +474,7 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
     let header = crate::sweep::ProgressHeader {
         params: args.params.clone(),
         base: toml::to_string(&identity).unwrap_or_default(),
+        shard: args.shard.filter(|s| *s != crate::sweep::Shard::ALL),
     };
     let (progress_file, finished) = match crate::sweep::ProgressFile::open(&cfg.output.dir, &header)
     {
@@ -476,8 +504,13 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
             eprintln!("error: {e}");
         }
     };
+    let of_shard = if shard == crate::sweep::Shard::ALL {
+        String::new()
+    } else {
+        format!(" (shard {shard} of a {grid}-point grid)")
+    };
     println!(
-        "crutch-model sweep: {} points over {}",
+        "crutch-model sweep: {} points{of_shard} over {}",
         total,
         args.params
             .iter()
@@ -493,6 +526,7 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
         Some(&pb),
         &finished,
         &on_row,
+        shard,
     ) {
         Ok(r) => r,
         Err(e) => {
@@ -502,12 +536,38 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
         }
     };
     pb.finish_and_clear();
-    let dir = &cfg.output.dir;
-    let mut code = if append_failed.load(std::sync::atomic::Ordering::Relaxed) {
-        EXIT_OUTPUT_FAILED
-    } else {
-        EXIT_OK
-    };
+    let code = write_sweep_outputs(&cfg.output.dir, &args.params, &rows);
+    if append_failed.load(std::sync::atomic::Ordering::Relaxed) && code == EXIT_OK {
+        return EXIT_OUTPUT_FAILED;
+    }
+    code
+}
+
+/// Joins the shards of a sweep (`crutch-model sweep merge DIR…`) and
+/// writes sweep.csv, sweep.svg and sweep.json to `cfg.output.dir`, as the
+/// unsharded sweep would have. Exit status as [`run_sweep`]; shards that do
+/// not make up one complete sweep are [`EXIT_BAD_CONFIG`].
+pub fn run_merge(cfg: &RunConfig, args: &MergeArgs) -> u8 {
+    match crate::sweep::merge(&args.dirs) {
+        Ok((params, rows)) => {
+            println!(
+                "crutch-model sweep merge: {} points from {} shard directories",
+                rows.len(),
+                args.dirs.len()
+            );
+            write_sweep_outputs(&cfg.output.dir, &params, &rows)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            EXIT_BAD_CONFIG
+        }
+    }
+}
+
+/// Prints the points' table and writes sweep.csv, sweep.svg and sweep.json
+/// to `dir`; the exit status of a sweep with these rows.
+fn write_sweep_outputs(dir: &Path, params: &[ParamRange], rows: &[crate::sweep::SweepRow]) -> u8 {
+    let mut code = EXIT_OK;
     let mut report = |what: &Path, r: Result<(), String>| match r {
         Ok(()) => println!("  wrote {}", what.display()),
         Err(e) => {
@@ -523,9 +583,8 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
         "\n{:<40}  {:<15}  {:>12}  {:>8}  {:>8}  {:>8}",
         "point", "status", "J", "stride", "cycle", "speed"
     );
-    for r in &rows {
-        let point = args
-            .params
+    for r in rows {
+        let point = params
             .iter()
             .zip(&r.values)
             .map(|(p, v)| format!("{}={v:.4}", p.path))
@@ -550,18 +609,18 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
     let csv = dir.join("sweep.csv");
     report(
         &csv,
-        crate::sweep::write_csv(&rows, &args.params, &csv).map_err(|e| e.to_string()),
+        crate::sweep::write_csv(rows, params, &csv).map_err(|e| e.to_string()),
     );
     let svg = dir.join("sweep.svg");
     report(
         &svg,
-        crate::sweep::plot(&rows, &args.params, &svg).map_err(|e| e.to_string()),
+        crate::sweep::plot(rows, params, &svg).map_err(|e| e.to_string()),
     );
     let json = dir.join("sweep.json");
     report(
         &json,
         crate::output::write_json(
-            &serde_json::json!({ "params": args.params, "points": rows }),
+            &serde_json::json!({ "params": params, "points": rows }),
             &json,
         )
         .map_err(|e| e.to_string()),
@@ -598,7 +657,10 @@ pub fn execute(cli: Cli) -> ExitCode {
     }
     let code = match &cli.command {
         None => run_single(&cfg).0,
-        Some(Command::Sweep(args)) => run_sweep(&cfg, args),
+        Some(Command::Sweep(args)) => match &args.action {
+            Some(SweepAction::Merge(m)) => run_merge(&cfg, m),
+            None => run_sweep(&cfg, args),
+        },
     };
     ExitCode::from(code)
 }

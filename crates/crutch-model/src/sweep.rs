@@ -235,7 +235,68 @@ pub fn run<S: PointSolver>(
     solver: &S,
     progress: Option<&ProgressBar>,
 ) -> Result<Vec<SweepRow>, ConfigError> {
-    run_resuming(base, params, solver, progress, &Finished::new(), &|_| {})
+    run_resuming(
+        base,
+        params,
+        solver,
+        progress,
+        &Finished::new(),
+        &|_| {},
+        Shard::ALL,
+    )
+}
+
+/// One slice of a sweep's grid, `--shard K/N`: the chains `K − 1`,
+/// `K − 1 + N`, `K − 1 + 2N`, … (chains, not points, so that every point
+/// is warm-started exactly as in the whole sweep and the shards' results
+/// equal the unsharded sweep's). The shards of one grid run as separate
+/// processes, e.g. the tasks of a batch array job, and `sweep merge` joins
+/// them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// K, from 1.
+    pub index: usize,
+    /// N.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole grid.
+    pub const ALL: Shard = Shard { index: 1, count: 1 };
+
+    /// Whether chain `chain` (from 0) belongs to this shard.
+    pub fn has_chain(&self, chain: usize) -> bool {
+        chain % self.count == self.index - 1
+    }
+
+    /// The number of points of `params`' grid in this shard.
+    pub fn points(&self, params: &[ParamRange]) -> usize {
+        let per_chain = params.first().map_or(0, |p| p.count);
+        let chains: usize = params.iter().skip(1).map(|p| p.count).product();
+        (0..chains).filter(|&c| self.has_chain(c)).count() * per_chain
+    }
+}
+
+impl FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || format!("invalid --shard `{s}`: expected K/N with 1 <= K <= N, e.g. 3/8");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (k, n): (usize, usize) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if k == 0 || k > n || n > MAX_SWEEP_POINTS {
+            return Err(bad());
+        }
+        Ok(Shard { index: k, count: n })
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
 }
 
 /// The points of a sweep already solved, by their parameter values (see
@@ -247,12 +308,12 @@ pub fn point_key(values: &[f64]) -> Vec<u64> {
     values.iter().map(|v| v.to_bits()).collect()
 }
 
-/// [`run`], skipping the points in `finished` (their rows are returned as
-/// they are) and calling `on_row` with each newly solved point as soon as
-/// it is done (from the solving thread), so that a caller can record
-/// progress incrementally. A chain whose pivot is finished starts its other
-/// points from the base solution; the base is not solved if every point is
-/// finished.
+/// [`run`] on the chains of `shard`, skipping the points in `finished`
+/// (their rows are returned as they are) and calling `on_row` with each
+/// newly solved point as soon as it is done (from the solving thread), so
+/// that a caller can record progress incrementally. A chain whose pivot is
+/// finished starts its other points from the base solution; the base is not
+/// solved if every point is finished.
 pub fn run_resuming<S: PointSolver>(
     base: &RunConfig,
     params: &[ParamRange],
@@ -260,6 +321,7 @@ pub fn run_resuming<S: PointSolver>(
     progress: Option<&ProgressBar>,
     finished: &Finished,
     on_row: &(dyn Fn(&SweepRow) + Sync),
+    shard: Shard,
 ) -> Result<Vec<SweepRow>, ConfigError> {
     check_grid(params)?;
     for p in params {
@@ -304,7 +366,12 @@ pub fn run_resuming<S: PointSolver>(
     // every chain's pivot, so that the whole sweep continues from the base
     // optimum (the problem is multimodal: cold starts at other parameter
     // values can land in other local optima).
-    let grid_done = combos.iter().all(|rest| {
+    let combos: Vec<(usize, Vec<f64>)> = combos
+        .into_iter()
+        .enumerate()
+        .filter(|(chain, _)| shard.has_chain(*chain))
+        .collect();
+    let grid_done = combos.iter().all(|(_, rest)| {
         first.iter().all(|&v| {
             let mut values = vec![v];
             values.extend_from_slice(rest);
@@ -330,8 +397,7 @@ pub fn run_resuming<S: PointSolver>(
     };
     let chains: Vec<Vec<SweepRow>> = combos
         .par_iter()
-        .enumerate()
-        .map(|(chain, rest)| {
+        .map(|&(chain, ref rest)| {
             let point = |i: usize| {
                 let mut values = vec![first[i]];
                 values.extend_from_slice(rest);
@@ -425,6 +491,10 @@ pub struct ProgressHeader {
     pub params: Vec<ParamRange>,
     /// The base configuration, as TOML.
     pub base: String,
+    /// The slice of the grid this file records (`--shard`); `None` for the
+    /// whole grid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
 }
 
 /// The progress file of a sweep: `sweep.jsonl` in the output directory,
@@ -482,17 +552,11 @@ impl ProgressFile {
         };
         let file = match existing {
             Some(text) => {
-                let mut lines = text.lines();
-                let same = lines
-                    .next()
-                    .and_then(|l| serde_json::from_str::<ProgressHeader>(l).ok())
-                    .is_some_and(|h| h == *header);
-                if !same {
+                let (h, rows) = parse_progress(&text);
+                if h.as_ref() != Some(header) {
                     return Err(ProgressError::OtherSweep { path });
                 }
-                for row in lines.filter_map(|l| serde_json::from_str::<SweepRow>(l).ok()) {
-                    finished.insert(point_key(&row.values), row);
-                }
+                finished = rows;
                 let mut f = std::fs::OpenOptions::new()
                     .append(true)
                     .open(&path)
@@ -536,6 +600,111 @@ impl ProgressFile {
         f.write_all(line.as_bytes()).map_err(io)?;
         f.flush().map_err(io)
     }
+}
+
+/// The header and the finished points of a progress file's text; lines
+/// that do not parse (an interrupted last write) are left out.
+fn parse_progress(text: &str) -> (Option<ProgressHeader>, Finished) {
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .and_then(|l| serde_json::from_str::<ProgressHeader>(l).ok());
+    let rows = lines
+        .filter_map(|l| serde_json::from_str::<SweepRow>(l).ok())
+        .map(|row| (point_key(&row.values), row))
+        .collect();
+    (header, rows)
+}
+
+/// Errors of `sweep merge`.
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    /// A shard directory has no readable progress file.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The progress file.
+        path: std::path::PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The files do not make up one complete sweep.
+    #[error("cannot merge: {0}")]
+    Inconsistent(String),
+}
+
+/// Joins the progress files (`sweep.jsonl`) of the shards of one sweep:
+/// they must record the same parameters and base configuration, and
+/// together every shard `1/N … N/N` and every point of the grid. Returns the
+/// parameters and the rows in the order of the unsharded sweep (chain by
+/// chain, each along the first parameter).
+pub fn merge(dirs: &[std::path::PathBuf]) -> Result<(Vec<ParamRange>, Vec<SweepRow>), MergeError> {
+    let mut header: Option<ProgressHeader> = None;
+    let mut shards: Vec<Shard> = Vec::new();
+    let mut rows = Finished::new();
+    for dir in dirs {
+        let path = dir.join(ProgressFile::NAME);
+        let text = std::fs::read_to_string(&path).map_err(|source| MergeError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        let (h, r) = parse_progress(&text);
+        let h = h.ok_or_else(|| {
+            MergeError::Inconsistent(format!("{} has no sweep header", path.display()))
+        })?;
+        if let Some(first) = &header
+            && (first.params != h.params || first.base != h.base)
+        {
+            return Err(MergeError::Inconsistent(format!(
+                "{} records a different sweep than {}",
+                path.display(),
+                dirs[0].join(ProgressFile::NAME).display()
+            )));
+        }
+        let shard = h.shard.unwrap_or(Shard::ALL);
+        if shards.contains(&shard) {
+            return Err(MergeError::Inconsistent(format!(
+                "shard {shard} given twice ({})",
+                path.display()
+            )));
+        }
+        shards.push(shard);
+        rows.extend(r);
+        header.get_or_insert(h);
+    }
+    let Some(header) = header else {
+        return Err(MergeError::Inconsistent("no shard directory given".into()));
+    };
+    let n = shards[0].count;
+    if let Some(s) = shards.iter().find(|s| s.count != n) {
+        return Err(MergeError::Inconsistent(format!(
+            "shard {s} does not belong to a split into {n}"
+        )));
+    }
+    let missing: Vec<String> = (1..=n)
+        .filter(|&k| !shards.iter().any(|s| s.index == k))
+        .map(|k| format!("{k}/{n}"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(MergeError::Inconsistent(format!(
+            "shard(s) {} missing",
+            missing.join(", ")
+        )));
+    }
+    let params = header.params;
+    let total: usize = params.iter().map(|p| p.count).product();
+    if rows.len() != total {
+        return Err(MergeError::Inconsistent(format!(
+            "{} of {total} points finished; resume the unfinished shards first",
+            rows.len()
+        )));
+    }
+    let first: Vec<u64> = params[0].values().iter().map(|v| v.to_bits()).collect();
+    let mut rows: Vec<SweepRow> = rows.into_values().collect();
+    rows.sort_by_key(|r| {
+        let i = first.iter().position(|&b| b == r.values[0].to_bits());
+        (r.chain, i)
+    });
+    Ok((params, rows))
 }
 
 /// A progress bar for `total` points, drawn only when stderr is a terminal.
@@ -957,7 +1126,16 @@ mod tests {
         };
         let reported = std::sync::Mutex::new(Vec::new());
         let report = |r: &SweepRow| reported.lock().unwrap().push(r.clone());
-        let all = run_resuming(&base, &params, &solver, None, &Finished::new(), &report).unwrap();
+        let all = run_resuming(
+            &base,
+            &params,
+            &solver,
+            None,
+            &Finished::new(),
+            &report,
+            Shard::ALL,
+        )
+        .unwrap();
         assert_eq!(solver.calls.load(Ordering::Relaxed), 3 + 1);
         assert_eq!(reported.lock().unwrap().len(), 3);
         // 60 kg finished, with a marked objective to see that it is kept
@@ -966,7 +1144,16 @@ mod tests {
         let finished: Finished = [(point_key(&kept.values), kept)].into();
         solver.calls.store(0, Ordering::Relaxed);
         reported.lock().unwrap().clear();
-        let again = run_resuming(&base, &params, &solver, None, &finished, &report).unwrap();
+        let again = run_resuming(
+            &base,
+            &params,
+            &solver,
+            None,
+            &finished,
+            &report,
+            Shard::ALL,
+        )
+        .unwrap();
         assert_eq!(solver.calls.load(Ordering::Relaxed), 2 + 1);
         assert_eq!(again.len(), 3);
         assert_eq!(again[0].summary.as_ref().unwrap().objective, -1.0);
@@ -977,7 +1164,7 @@ mod tests {
             .map(|r| (point_key(&r.values), r.clone()))
             .collect();
         solver.calls.store(0, Ordering::Relaxed);
-        let none = run_resuming(&base, &params, &solver, None, &done, &|_| {}).unwrap();
+        let none = run_resuming(&base, &params, &solver, None, &done, &|_| {}, Shard::ALL).unwrap();
         assert_eq!(solver.calls.load(Ordering::Relaxed), 0);
         assert_eq!(none, all);
     }
@@ -992,6 +1179,7 @@ mod tests {
         let header = ProgressHeader {
             params: vec!["model.body_mass_kg=60:80:3".parse().unwrap()],
             base: "base".into(),
+            shard: None,
         };
         let (file, finished) = ProgressFile::open(&dir, &header).unwrap();
         assert!(finished.is_empty());
@@ -1036,6 +1224,43 @@ mod tests {
             Err(ProgressError::OtherSweep { .. })
         ));
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// The shards of a grid solve disjoint sets of chains that together
+    /// are the whole sweep, with the same rows.
+    #[test]
+    fn shards_split_the_grid_by_chain() {
+        let base = RunConfig::default();
+        let params: Vec<ParamRange> = vec![
+            "model.body_mass_kg=60:80:3".parse().unwrap(),
+            "model.crutch_shortening_m=0.02:0.05:4".parse().unwrap(),
+        ];
+        let solver = Analytic {
+            calls: AtomicUsize::new(0),
+        };
+        let whole = run(&base, &params, &solver, None).unwrap();
+        let mut joined = Vec::new();
+        for k in 1..=3 {
+            let shard: Shard = format!("{k}/3").parse().unwrap();
+            let rows = run_resuming(
+                &base,
+                &params,
+                &solver,
+                None,
+                &Finished::new(),
+                &|_| {},
+                shard,
+            )
+            .unwrap();
+            assert_eq!(rows.len(), shard.points(&params));
+            assert!(rows.iter().all(|r| shard.has_chain(r.chain)));
+            joined.extend(rows);
+        }
+        joined.sort_by_key(|r| r.chain);
+        assert_eq!(joined, whole);
+        for bad in ["0/3", "4/3", "1", "a/b", "1/0"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
     }
 
     #[test]

@@ -712,3 +712,80 @@ fn sweep_resumes_by_skipping_finished_points() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--shard K/N` runs as separate processes, and `sweep merge` of their
+/// directories gives the unsharded sweep's sweep.csv (every column but the
+/// wall times); an incomplete set of shards is refused.
+#[test]
+fn sharded_sweep_merges_to_the_unsharded_sweep() {
+    let dir = tmpdir("shards");
+    let grid = [
+        "--param",
+        "model.body_mass_kg=60:80:2",
+        "--param",
+        "model.kafo_mass_kg=1.5:2.5:2",
+        "--nodes",
+        "4",
+    ];
+    let sweep = |out: &std::path::Path, extra: &[&str]| {
+        let mut args = vec!["sweep"];
+        args.extend_from_slice(&grid);
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+        let o = run(&args);
+        assert!(
+            matches!(o.status.code(), Some(0) | Some(1)),
+            "{}",
+            text(&o.stderr)
+        );
+        o
+    };
+    sweep(&dir.join("whole"), &[]);
+    for k in 1..=2 {
+        let shard = format!("{k}/2");
+        let out = sweep(&dir.join(format!("shard-{k}")), &["--shard", &shard]);
+        assert!(text(&out.stdout).contains(&format!("shard {k}/2 of a 4-point grid")));
+    }
+    let merged = dir.join("merged");
+    let out = run(&[
+        "sweep",
+        "merge",
+        dir.join("shard-1").to_str().unwrap(),
+        dir.join("shard-2").to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert!(
+        matches!(out.status.code(), Some(0) | Some(1)),
+        "{}",
+        text(&out.stderr)
+    );
+    // the wall time is the only column that may differ
+    let without_time = |p: std::path::PathBuf| -> Vec<String> {
+        let csv = std::fs::read_to_string(p).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let t = header.iter().position(|h| *h == "solve_seconds").unwrap();
+        csv.lines()
+            .map(|l| {
+                l.split(',')
+                    .enumerate()
+                    .filter(|(i, _)| *i != t)
+                    .map(|(_, c)| c)
+                    .collect::<Vec<_>>()
+                    .join(",")
+            })
+            .collect()
+    };
+    let whole = without_time(dir.join("whole/sweep.csv"));
+    assert_eq!(whole.len(), 1 + 4);
+    assert_eq!(without_time(merged.join("sweep.csv")), whole);
+    let out = run(&[
+        "sweep",
+        "merge",
+        dir.join("shard-1").to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_exit_2_naming(&out, "2/2", "a missing shard");
+    std::fs::remove_dir_all(&dir).ok();
+}
