@@ -497,11 +497,26 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
         );
     }
     let append_failed = std::sync::atomic::AtomicBool::new(false);
+    // on a terminal the progress bar shows the progress; otherwise (a batch
+    // job's log) one plain line per finished point
+    let plain = !std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let done = std::sync::atomic::AtomicUsize::new(finished.len());
     let on_row = |row: &crate::sweep::SweepRow| {
         if let Err(e) = progress_file.append(row)
             && !append_failed.swap(true, std::sync::atomic::Ordering::Relaxed)
         {
             eprintln!("error: {e}");
+        }
+        if plain {
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            let point = args
+                .params
+                .iter()
+                .zip(&row.values)
+                .map(|(p, v)| format!("{}={v}", p.path))
+                .collect::<Vec<_>>()
+                .join(" ");
+            eprintln!("point {k}/{total} done: {point}: {}", row.status);
         }
     };
     let of_shard = if shard == crate::sweep::Shard::ALL {

@@ -679,6 +679,13 @@ fn sweep_resumes_by_skipping_finished_points() {
         .map(String::from)
         .collect();
     assert_eq!(lines.len(), 1 + 2, "header and one line per point");
+    // not a terminal: one plain progress line per point
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("point 1/2 done: model.body_mass_kg=")
+            && err.contains("point 2/2 done: model.body_mass_kg="),
+        "{err}"
+    );
     // as if interrupted after the first point, whose objective is marked
     let mut first: serde_json::Value = serde_json::from_str(&lines[1]).unwrap();
     first["summary"]["objective"] = serde_json::json!(123456.5);
