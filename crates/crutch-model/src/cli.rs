@@ -82,6 +82,7 @@ pub enum Command {
 
 /// Options of `crutch-model sweep`.
 #[derive(Debug, Clone, Args)]
+#[command(subcommand_negates_reqs = true)]
 pub struct SweepArgs {
     /// A numeric config key and its range, e.g. model.crutch_shortening_m=0.02:0.06:5
     /// (dotted path into the TOML tree; a number indexes an array, e.g.
@@ -91,6 +92,35 @@ pub struct SweepArgs {
     /// Print each point's solver iteration log (interleaved across chains).
     #[arg(long)]
     pub verbose: bool,
+    /// Start afresh: discard the progress file (sweep.jsonl) in the output
+    /// directory, of an interrupted run of this sweep or of another sweep,
+    /// instead of resuming from it.
+    #[arg(long)]
+    pub restart: bool,
+    /// Solve one slice of the grid: the chains K, K+N, K+2N, … (K from 1),
+    /// e.g. one task of a batch array job; `sweep merge` joins the shards'
+    /// output directories.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<crate::sweep::Shard>,
+    /// `merge`: join the outputs of the shards of one sweep.
+    #[command(subcommand)]
+    pub action: Option<SweepAction>,
+}
+
+/// Subcommands of `crutch-model sweep`.
+#[derive(Debug, Clone, Subcommand)]
+pub enum SweepAction {
+    /// Join the shards of one sweep (their --out directories, each with its
+    /// sweep.jsonl) into sweep.csv, sweep.svg and sweep.json in --out.
+    Merge(MergeArgs),
+}
+
+/// Options of `crutch-model sweep merge`.
+#[derive(Debug, Clone, Args)]
+pub struct MergeArgs {
+    /// The shards' output directories.
+    #[arg(required = true, value_name = "SHARD_DIR")]
+    pub dirs: Vec<PathBuf>,
 }
 
 impl CommonArgs {
@@ -102,6 +132,16 @@ impl CommonArgs {
             None => RunConfig::default(),
         };
         if let Some(n) = self.nodes {
+            if !(2..=crate::config::MAX_INTERVALS).contains(&n) {
+                return Err(ConfigError::Invalid {
+                    field: "--nodes".into(),
+                    value: n.to_string(),
+                    expected: format!(
+                        "2 to {} mesh intervals per phase",
+                        crate::config::MAX_INTERVALS
+                    ),
+                });
+            }
             c.mesh.fixed_intervals = Some(n);
             if n < c.mesh.initial_intervals {
                 c.mesh.initial_intervals = n;
@@ -117,11 +157,34 @@ impl CommonArgs {
             c.gait.formulation = f;
         }
         if let Some(o) = &self.out {
+            if o.as_os_str().is_empty() {
+                return Err(ConfigError::Invalid {
+                    field: "--out".into(),
+                    value: "\"\"".into(),
+                    expected: "a directory name (\".\" for the working directory)".into(),
+                });
+            }
             c.output.dir = o.clone();
         }
         c.validate()?;
+        c.check_input_files()?;
         Ok(c)
     }
+}
+
+/// Checks, before any solve, that the output directory can be created and
+/// written (a probe file is created and removed), so a bad `--out` or
+/// `output.dir` does not cost a whole solve or sweep.
+pub fn check_output_dir(dir: &Path) -> Result<(), ConfigError> {
+    let bad = |e: std::io::Error| ConfigError::Invalid {
+        field: "--out / output.dir".into(),
+        value: format!("\"{}\"", dir.display()),
+        expected: format!("a directory that can be created and written ({e})"),
+    };
+    std::fs::create_dir_all(dir).map_err(bad)?;
+    let probe = dir.join(format!(".crutch-model-write-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(bad)?;
+    std::fs::remove_file(&probe).map_err(bad)
 }
 
 /// Exit status: solved and every post-check passed.
@@ -250,11 +313,20 @@ pub fn run_single(cfg: &RunConfig) -> (u8, Summary) {
     };
     let res = match solve_default(&cfg.model, cfg, None) {
         Ok(r) => r,
+        Err(e @ (GaitError::Param(_) | GaitError::Settings { .. })) => {
+            // found while building the problem, before any solve: a
+            // configuration error; the previous outputs stay untouched
+            eprintln!("error: invalid configuration: {e}");
+            return (
+                EXIT_BAD_CONFIG,
+                failed_summary("InvalidConfig", &e.to_string(), cfg),
+            );
+        }
         Err(e) => {
-            let status = match &e {
-                GaitError::Param(_) | GaitError::Settings { .. } => "InvalidConfig",
-                GaitError::Style(_) => "StyleError",
-                GaitError::Ocp(_) => "OcpError",
+            let status = if matches!(e, GaitError::Style(_)) {
+                "StyleError"
+            } else {
+                "OcpError"
             };
             eprintln!("error: the problem could not be solved: {e}");
             let s = failed_summary(status, &e.to_string(), cfg);
@@ -368,17 +440,92 @@ impl PointSolver for GaitPointSolver {
 }
 
 /// Runs a sweep and writes `sweep.csv`, `sweep.svg` and `sweep.json` to
-/// `cfg.output.dir`. Returns the exit status: [`EXIT_OK`] if the sweep ran
-/// (whatever the points' statuses), [`EXIT_BAD_CONFIG`] for a bad parameter,
-/// [`EXIT_OUTPUT_FAILED`] if a file could not be written.
+/// `cfg.output.dir`. Returns the exit status: [`EXIT_OK`] if at least one
+/// point converged, [`EXIT_SOLVE_FAILED`] if none did, [`EXIT_BAD_CONFIG`]
+/// for a bad parameter or grid (before any solve), [`EXIT_OUTPUT_FAILED`]
+/// if a file could not be written.
 pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
+    let grid = match crate::sweep::check_grid(&args.params) {
+        Ok(n) => n,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_BAD_CONFIG;
+        }
+    };
+    let shard = args.shard.unwrap_or(crate::sweep::Shard::ALL);
+    let total = shard.points(&args.params);
     let mut base = cfg.clone();
     if !args.verbose {
         base.solver.print_level = 0;
     }
-    let total: usize = args.params.iter().map(|p| p.count).product();
+    // each finished point goes to sweep.jsonl as it completes; a rerun of
+    // the same sweep into the same directory skips the points recorded there
+    let progress_path = cfg.output.dir.join(crate::sweep::ProgressFile::NAME);
+    if args.restart
+        && let Err(e) = std::fs::remove_file(&progress_path)
+        && e.kind() != std::io::ErrorKind::NotFound
+    {
+        eprintln!("error: cannot remove {}: {e}", progress_path.display());
+        return EXIT_OUTPUT_FAILED;
+    }
+    let mut identity = cfg.clone();
+    identity.output.dir = PathBuf::new();
+    identity.solver.print_level = 0;
+    let header = crate::sweep::ProgressHeader {
+        params: args.params.clone(),
+        base: toml::to_string(&identity).unwrap_or_default(),
+        shard: args.shard.filter(|s| *s != crate::sweep::Shard::ALL),
+    };
+    let (progress_file, finished) = match crate::sweep::ProgressFile::open(&cfg.output.dir, &header)
+    {
+        Ok(p) => p,
+        Err(e @ crate::sweep::ProgressError::OtherSweep { .. }) => {
+            eprintln!("error: {e}");
+            return EXIT_BAD_CONFIG;
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_OUTPUT_FAILED;
+        }
+    };
+    if !finished.is_empty() {
+        println!(
+            "resuming: {} of {} points already finished in {}",
+            finished.len(),
+            total,
+            progress_path.display()
+        );
+    }
+    let append_failed = std::sync::atomic::AtomicBool::new(false);
+    // on a terminal the progress bar shows the progress; otherwise (a batch
+    // job's log) one plain line per finished point
+    let plain = !std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let done = std::sync::atomic::AtomicUsize::new(finished.len());
+    let on_row = |row: &crate::sweep::SweepRow| {
+        if let Err(e) = progress_file.append(row)
+            && !append_failed.swap(true, std::sync::atomic::Ordering::Relaxed)
+        {
+            eprintln!("error: {e}");
+        }
+        if plain {
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            let point = args
+                .params
+                .iter()
+                .zip(&row.values)
+                .map(|(p, v)| format!("{}={v}", p.path))
+                .collect::<Vec<_>>()
+                .join(" ");
+            eprintln!("point {k}/{total} done: {point}: {}", row.status);
+        }
+    };
+    let of_shard = if shard == crate::sweep::Shard::ALL {
+        String::new()
+    } else {
+        format!(" (shard {shard} of a {grid}-point grid)")
+    };
     println!(
-        "crutch-model sweep: {} points over {}",
+        "crutch-model sweep: {} points{of_shard} over {}",
         total,
         args.params
             .iter()
@@ -387,7 +534,15 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
             .join(" × ")
     );
     let pb = crate::sweep::progress_bar(total as u64 + 1);
-    let rows = match crate::sweep::run(&base, &args.params, &GaitPointSolver, Some(&pb)) {
+    let rows = match crate::sweep::run_resuming(
+        &base,
+        &args.params,
+        &GaitPointSolver,
+        Some(&pb),
+        &finished,
+        &on_row,
+        shard,
+    ) {
         Ok(r) => r,
         Err(e) => {
             pb.abandon();
@@ -396,7 +551,37 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
         }
     };
     pb.finish_and_clear();
-    let dir = &cfg.output.dir;
+    let code = write_sweep_outputs(&cfg.output.dir, &args.params, &rows);
+    if append_failed.load(std::sync::atomic::Ordering::Relaxed) && code == EXIT_OK {
+        return EXIT_OUTPUT_FAILED;
+    }
+    code
+}
+
+/// Joins the shards of a sweep (`crutch-model sweep merge DIR…`) and
+/// writes sweep.csv, sweep.svg and sweep.json to `cfg.output.dir`, as the
+/// unsharded sweep would have. Exit status as [`run_sweep`]; shards that do
+/// not make up one complete sweep are [`EXIT_BAD_CONFIG`].
+pub fn run_merge(cfg: &RunConfig, args: &MergeArgs) -> u8 {
+    match crate::sweep::merge(&args.dirs) {
+        Ok((params, rows)) => {
+            println!(
+                "crutch-model sweep merge: {} points from {} shard directories",
+                rows.len(),
+                args.dirs.len()
+            );
+            write_sweep_outputs(&cfg.output.dir, &params, &rows)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            EXIT_BAD_CONFIG
+        }
+    }
+}
+
+/// Prints the points' table and writes sweep.csv, sweep.svg and sweep.json
+/// to `dir`; the exit status of a sweep with these rows.
+fn write_sweep_outputs(dir: &Path, params: &[ParamRange], rows: &[crate::sweep::SweepRow]) -> u8 {
     let mut code = EXIT_OK;
     let mut report = |what: &Path, r: Result<(), String>| match r {
         Ok(()) => println!("  wrote {}", what.display()),
@@ -413,9 +598,8 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
         "\n{:<40}  {:<15}  {:>12}  {:>8}  {:>8}  {:>8}",
         "point", "status", "J", "stride", "cycle", "speed"
     );
-    for r in &rows {
-        let point = args
-            .params
+    for r in rows {
+        let point = params
             .iter()
             .zip(&r.values)
             .map(|(p, v)| format!("{}={v:.4}", p.path))
@@ -440,24 +624,28 @@ pub fn run_sweep(cfg: &RunConfig, args: &SweepArgs) -> u8 {
     let csv = dir.join("sweep.csv");
     report(
         &csv,
-        crate::sweep::write_csv(&rows, &args.params, &csv).map_err(|e| e.to_string()),
+        crate::sweep::write_csv(rows, params, &csv).map_err(|e| e.to_string()),
     );
     let svg = dir.join("sweep.svg");
     report(
         &svg,
-        crate::sweep::plot(&rows, &args.params, &svg).map_err(|e| e.to_string()),
+        crate::sweep::plot(rows, params, &svg).map_err(|e| e.to_string()),
     );
     let json = dir.join("sweep.json");
     report(
         &json,
         crate::output::write_json(
-            &serde_json::json!({ "params": args.params, "points": rows }),
+            &serde_json::json!({ "params": params, "points": rows }),
             &json,
         )
         .map_err(|e| e.to_string()),
     );
     let failed = rows.iter().filter(|r| !r.success).count();
     println!("{} of {} points converged", rows.len() - failed, rows.len());
+    if code == EXIT_OK && failed == rows.len() {
+        eprintln!("error: no point of the sweep converged");
+        code = EXIT_SOLVE_FAILED;
+    }
     code
 }
 
@@ -478,9 +666,16 @@ pub fn execute(cli: Cli) -> ExitCode {
         print!("{}", cfg.to_annotated_toml());
         return ExitCode::from(EXIT_OK);
     }
+    if let Err(e) = check_output_dir(&cfg.output.dir) {
+        eprintln!("error: {e}");
+        return ExitCode::from(EXIT_BAD_CONFIG);
+    }
     let code = match &cli.command {
         None => run_single(&cfg).0,
-        Some(Command::Sweep(args)) => run_sweep(&cfg, args),
+        Some(Command::Sweep(args)) => match &args.action {
+            Some(SweepAction::Merge(m)) => run_merge(&cfg, m),
+            None => run_sweep(&cfg, args),
+        },
     };
     ExitCode::from(code)
 }

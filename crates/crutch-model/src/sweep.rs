@@ -18,7 +18,6 @@
 //! Outputs: [`write_csv`] (`sweep.csv`) and [`plot`] (`sweep.svg`:
 //! objective, stride and speed against the first parameter, one curve per chain).
 
-use std::io::Write;
 use std::path::Path;
 use std::str::FromStr;
 
@@ -27,7 +26,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{ConfigError, RunConfig};
-use crate::plots::{Panel, PanelFigure, PlotError, Series, plot_panels};
+use crate::plots::{Panel, PanelFigure, PlotError, Series, VerticalMarker, plot_panels};
 use crate::summary::Summary;
 
 /// One swept parameter: `NAME=START:STOP:COUNT` (COUNT evenly spaced values
@@ -84,12 +83,32 @@ impl FromStr for ParamRange {
         };
         let start = num(parts[0], "START")?;
         let stop = num(parts[1], "STOP")?;
-        let count: usize = parts[2]
-            .trim()
-            .parse()
-            .map_err(|_| err(&format!("COUNT `{}` is not a positive integer", parts[2])))?;
+        let count_text = parts[2].trim();
+        let count: usize = match count_text.parse() {
+            Ok(c) => c,
+            // an integer too large for usize, or written as 1e11
+            Err(_)
+                if count_text
+                    .parse::<f64>()
+                    .is_ok_and(|c| c > MAX_SWEEP_POINTS as f64) =>
+            {
+                return Err(err(&format!(
+                    "COUNT {count_text} is more than the {MAX_SWEEP_POINTS} points a sweep may have"
+                )));
+            }
+            Err(_) => {
+                return Err(err(&format!(
+                    "COUNT `{count_text}` is not a positive integer"
+                )));
+            }
+        };
         if count == 0 {
             return Err(err("COUNT must be at least 1"));
+        }
+        if count > MAX_SWEEP_POINTS {
+            return Err(err(&format!(
+                "COUNT {count} is more than the {MAX_SWEEP_POINTS} points a sweep may have"
+            )));
         }
         Ok(ParamRange {
             path: name.to_string(),
@@ -111,6 +130,47 @@ impl ParamRange {
             .map(|i| self.start + (self.stop - self.start) * i as f64 / n)
             .collect()
     }
+}
+
+/// Largest number of points of a sweep (the product of the COUNTs): at a
+/// few seconds per solve, 10 000 points are already a day on two cores.
+pub const MAX_SWEEP_POINTS: usize = 10_000;
+
+/// Checks a sweep's parameters before anything is solved or allocated:
+/// each key once, and at most [`MAX_SWEEP_POINTS`] points in the grid.
+/// Returns the number of points.
+pub fn check_grid(params: &[ParamRange]) -> Result<usize, ConfigError> {
+    if params.is_empty() {
+        return Err(ConfigError::BadPath {
+            path: String::new(),
+            reason: "no --param given".into(),
+        });
+    }
+    for (i, p) in params.iter().enumerate() {
+        if params[..i].iter().any(|q| q.path == p.path) {
+            return Err(ConfigError::Invalid {
+                field: format!("--param {}", p.path),
+                value: format!(
+                    "given {} times",
+                    params.iter().filter(|q| q.path == p.path).count()
+                ),
+                expected: "each swept key once (one range per key)".into(),
+            });
+        }
+    }
+    let total = params
+        .iter()
+        .try_fold(1usize, |n, p| n.checked_mul(p.count))
+        .filter(|&n| n <= MAX_SWEEP_POINTS);
+    total.ok_or_else(|| ConfigError::Invalid {
+        field: "--param".into(),
+        value: params
+            .iter()
+            .map(|p| p.count.to_string())
+            .collect::<Vec<_>>()
+            .join(" × "),
+        expected: format!("a grid of at most {MAX_SWEEP_POINTS} points"),
+    })
 }
 
 /// What solving one point returns to the sweep.
@@ -175,12 +235,95 @@ pub fn run<S: PointSolver>(
     solver: &S,
     progress: Option<&ProgressBar>,
 ) -> Result<Vec<SweepRow>, ConfigError> {
-    if params.is_empty() {
-        return Err(ConfigError::BadPath {
-            path: String::new(),
-            reason: "no --param given".into(),
-        });
+    run_resuming(
+        base,
+        params,
+        solver,
+        progress,
+        &Finished::new(),
+        &|_| {},
+        Shard::ALL,
+    )
+}
+
+/// One slice of a sweep's grid, `--shard K/N`: the chains `K − 1`,
+/// `K − 1 + N`, `K − 1 + 2N`, … (chains, not points, so that every point
+/// is warm-started exactly as in the whole sweep and the shards' results
+/// equal the unsharded sweep's). The shards of one grid run as separate
+/// processes, e.g. the tasks of a batch array job, and `sweep merge` joins
+/// them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// K, from 1.
+    pub index: usize,
+    /// N.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole grid.
+    pub const ALL: Shard = Shard { index: 1, count: 1 };
+
+    /// Whether chain `chain` (from 0) belongs to this shard.
+    pub fn has_chain(&self, chain: usize) -> bool {
+        chain % self.count == self.index - 1
     }
+
+    /// The number of points of `params`' grid in this shard.
+    pub fn points(&self, params: &[ParamRange]) -> usize {
+        let per_chain = params.first().map_or(0, |p| p.count);
+        let chains: usize = params.iter().skip(1).map(|p| p.count).product();
+        (0..chains).filter(|&c| self.has_chain(c)).count() * per_chain
+    }
+}
+
+impl FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || format!("invalid --shard `{s}`: expected K/N with 1 <= K <= N, e.g. 3/8");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (k, n): (usize, usize) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if k == 0 || k > n || n > MAX_SWEEP_POINTS {
+            return Err(bad());
+        }
+        Ok(Shard { index: k, count: n })
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// The points of a sweep already solved, by their parameter values (see
+/// [`point_key`]).
+pub type Finished = std::collections::HashMap<Vec<u64>, SweepRow>;
+
+/// The key of a point in [`Finished`]: the bit patterns of its values.
+pub fn point_key(values: &[f64]) -> Vec<u64> {
+    values.iter().map(|v| v.to_bits()).collect()
+}
+
+/// [`run`] on the chains of `shard`, skipping the points in `finished`
+/// (their rows are returned as they are) and calling `on_row` with each
+/// newly solved point as soon as it is done (from the solving thread), so
+/// that a caller can record progress incrementally. A chain whose pivot is
+/// finished starts its other points from the base solution; the base is not
+/// solved if every point is finished.
+pub fn run_resuming<S: PointSolver>(
+    base: &RunConfig,
+    params: &[ParamRange],
+    solver: &S,
+    progress: Option<&ProgressBar>,
+    finished: &Finished,
+    on_row: &(dyn Fn(&SweepRow) + Sync),
+    shard: Shard,
+) -> Result<Vec<SweepRow>, ConfigError> {
+    check_grid(params)?;
     for p in params {
         if base.value_at(&p.path).is_none() {
             // optional keys are absent from the tree: try setting them
@@ -223,14 +366,38 @@ pub fn run<S: PointSolver>(
     // every chain's pivot, so that the whole sweep continues from the base
     // optimum (the problem is multimodal: cold starts at other parameter
     // values can land in other local optima).
-    let (_, base_warm) = solve_one(base, &[], &[], usize::MAX, solver, None);
+    let combos: Vec<(usize, Vec<f64>)> = combos
+        .into_iter()
+        .enumerate()
+        .filter(|(chain, _)| shard.has_chain(*chain))
+        .collect();
+    let grid_done = combos.iter().all(|(_, rest)| {
+        first.iter().all(|&v| {
+            let mut values = vec![v];
+            values.extend_from_slice(rest);
+            finished.contains_key(&point_key(&values))
+        })
+    });
+    let base_warm = if grid_done {
+        None
+    } else {
+        solve_one(base, &[], &[], usize::MAX, solver, None).1
+    };
     if let Some(pb) = progress {
         pb.inc(1);
     }
+    // a finished point is taken as it is; a new one is solved and reported
+    let solve_or_skip = |values: &[f64], chain: usize, warm: Option<&S::Warm>| {
+        if let Some(row) = finished.get(&point_key(values)) {
+            return (row.clone(), None);
+        }
+        let (row, w) = solve_one(base, params, values, chain, solver, warm);
+        on_row(&row);
+        (row, w)
+    };
     let chains: Vec<Vec<SweepRow>> = combos
         .par_iter()
-        .enumerate()
-        .map(|(chain, rest)| {
+        .map(|&(chain, ref rest)| {
             let point = |i: usize| {
                 let mut values = vec![first[i]];
                 values.extend_from_slice(rest);
@@ -241,21 +408,15 @@ pub fn run<S: PointSolver>(
                     pb.inc(1);
                 }
             };
-            let (pivot_row, pivot_warm) = solve_one(
-                base,
-                params,
-                &point(pivot),
-                chain,
-                solver,
-                base_warm.as_ref(),
-            );
+            let (pivot_row, pivot_warm) = solve_or_skip(&point(pivot), chain, base_warm.as_ref());
             tick();
+            let chain_warm = pivot_warm.as_ref().or(base_warm.as_ref());
             let branch = |indices: Vec<usize>| {
                 let mut rows = Vec::with_capacity(indices.len());
                 let mut own: Option<S::Warm> = None;
                 for i in indices {
-                    let warm = own.as_ref().or(pivot_warm.as_ref());
-                    let (row, w) = solve_one(base, params, &point(i), chain, solver, warm);
+                    let warm = own.as_ref().or(chain_warm);
+                    let (row, w) = solve_or_skip(&point(i), chain, warm);
                     if w.is_some() {
                         own = w;
                     }
@@ -322,6 +483,230 @@ fn solve_one<S: PointSolver>(
     (row, if success { out.warm } else { None })
 }
 
+/// The first line of a sweep's progress file (`sweep.jsonl`): what the
+/// sweep is, so that a resume continues only the same sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ProgressHeader {
+    /// The swept parameters.
+    pub params: Vec<ParamRange>,
+    /// The base configuration, as TOML.
+    pub base: String,
+    /// The slice of the grid this file records (`--shard`); `None` for the
+    /// whole grid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
+}
+
+/// The progress file of a sweep: `sweep.jsonl` in the output directory,
+/// append-only, a [`ProgressHeader`] line, then one [`SweepRow`] line per
+/// point as it finishes (each line written by one `write` of a complete
+/// line and flushed, so an interrupted sweep loses at most the point being
+/// written).
+pub struct ProgressFile {
+    file: std::sync::Mutex<std::fs::File>,
+    path: std::path::PathBuf,
+}
+
+/// Errors of opening a sweep's progress file.
+#[derive(Debug, thiserror::Error)]
+pub enum ProgressError {
+    /// The file exists but records another sweep.
+    #[error(
+        "{path} records a different sweep (other parameters or base configuration); remove it or use another --out to start this one"
+    )]
+    OtherSweep {
+        /// The progress file.
+        path: std::path::PathBuf,
+    },
+    /// The file cannot be read or written.
+    #[error("cannot use the sweep progress file {path}: {source}")]
+    Io {
+        /// The progress file.
+        path: std::path::PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+}
+
+impl ProgressFile {
+    /// File name in the output directory.
+    pub const NAME: &'static str = "sweep.jsonl";
+
+    /// Opens `dir/sweep.jsonl` for `header`'s sweep: an existing file of the
+    /// same sweep is continued (its finished points are returned), a new
+    /// one is created with the header. A line that does not parse (the
+    /// last one of an interrupted write) is ignored; its point is solved
+    /// again.
+    pub fn open(dir: &Path, header: &ProgressHeader) -> Result<(Self, Finished), ProgressError> {
+        use std::io::Write;
+        let path = dir.join(Self::NAME);
+        let io = |source| ProgressError::Io {
+            path: path.clone(),
+            source,
+        };
+        let mut finished = Finished::new();
+        let existing = match std::fs::read_to_string(&path) {
+            Ok(t) => Some(t),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(io(e)),
+        };
+        let file = match existing {
+            Some(text) => {
+                let (h, rows) = parse_progress(&text);
+                if h.as_ref() != Some(header) {
+                    return Err(ProgressError::OtherSweep { path });
+                }
+                finished = rows;
+                let mut f = std::fs::OpenOptions::new()
+                    .append(true)
+                    .open(&path)
+                    .map_err(io)?;
+                // an interrupted write may have left a partial last line
+                if !text.is_empty() && !text.ends_with('\n') {
+                    f.write_all(b"\n").map_err(io)?;
+                }
+                f
+            }
+            None => {
+                let mut f = std::fs::File::create(&path).map_err(io)?;
+                let line = serde_json::to_string(header).map_err(|e| io(e.into()))?;
+                f.write_all(format!("{line}\n").as_bytes()).map_err(io)?;
+                f.flush().map_err(io)?;
+                f
+            }
+        };
+        Ok((
+            ProgressFile {
+                file: std::sync::Mutex::new(file),
+                path,
+            },
+            finished,
+        ))
+    }
+
+    /// Appends one finished point.
+    pub fn append(&self, row: &SweepRow) -> Result<(), ProgressError> {
+        use std::io::Write;
+        let io = |source| ProgressError::Io {
+            path: self.path.clone(),
+            source,
+        };
+        let mut line = serde_json::to_string(row).map_err(|e| io(e.into()))?;
+        line.push('\n');
+        let mut f = self
+            .file
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        f.write_all(line.as_bytes()).map_err(io)?;
+        f.flush().map_err(io)
+    }
+}
+
+/// The header and the finished points of a progress file's text; lines
+/// that do not parse (an interrupted last write) are left out.
+fn parse_progress(text: &str) -> (Option<ProgressHeader>, Finished) {
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .and_then(|l| serde_json::from_str::<ProgressHeader>(l).ok());
+    let rows = lines
+        .filter_map(|l| serde_json::from_str::<SweepRow>(l).ok())
+        .map(|row| (point_key(&row.values), row))
+        .collect();
+    (header, rows)
+}
+
+/// Errors of `sweep merge`.
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    /// A shard directory has no readable progress file.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The progress file.
+        path: std::path::PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The files do not make up one complete sweep.
+    #[error("cannot merge: {0}")]
+    Inconsistent(String),
+}
+
+/// Joins the progress files (`sweep.jsonl`) of the shards of one sweep:
+/// they must record the same parameters and base configuration, and
+/// together every shard `1/N … N/N` and every point of the grid. Returns the
+/// parameters and the rows in the order of the unsharded sweep (chain by
+/// chain, each along the first parameter).
+pub fn merge(dirs: &[std::path::PathBuf]) -> Result<(Vec<ParamRange>, Vec<SweepRow>), MergeError> {
+    let mut header: Option<ProgressHeader> = None;
+    let mut shards: Vec<Shard> = Vec::new();
+    let mut rows = Finished::new();
+    for dir in dirs {
+        let path = dir.join(ProgressFile::NAME);
+        let text = std::fs::read_to_string(&path).map_err(|source| MergeError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        let (h, r) = parse_progress(&text);
+        let h = h.ok_or_else(|| {
+            MergeError::Inconsistent(format!("{} has no sweep header", path.display()))
+        })?;
+        if let Some(first) = &header
+            && (first.params != h.params || first.base != h.base)
+        {
+            return Err(MergeError::Inconsistent(format!(
+                "{} records a different sweep than {}",
+                path.display(),
+                dirs[0].join(ProgressFile::NAME).display()
+            )));
+        }
+        let shard = h.shard.unwrap_or(Shard::ALL);
+        if shards.contains(&shard) {
+            return Err(MergeError::Inconsistent(format!(
+                "shard {shard} given twice ({})",
+                path.display()
+            )));
+        }
+        shards.push(shard);
+        rows.extend(r);
+        header.get_or_insert(h);
+    }
+    let Some(header) = header else {
+        return Err(MergeError::Inconsistent("no shard directory given".into()));
+    };
+    let n = shards[0].count;
+    if let Some(s) = shards.iter().find(|s| s.count != n) {
+        return Err(MergeError::Inconsistent(format!(
+            "shard {s} does not belong to a split into {n}"
+        )));
+    }
+    let missing: Vec<String> = (1..=n)
+        .filter(|&k| !shards.iter().any(|s| s.index == k))
+        .map(|k| format!("{k}/{n}"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(MergeError::Inconsistent(format!(
+            "shard(s) {} missing",
+            missing.join(", ")
+        )));
+    }
+    let params = header.params;
+    let total: usize = params.iter().map(|p| p.count).product();
+    if rows.len() != total {
+        return Err(MergeError::Inconsistent(format!(
+            "{} of {total} points finished; resume the unfinished shards first",
+            rows.len()
+        )));
+    }
+    let first: Vec<u64> = params[0].values().iter().map(|v| v.to_bits()).collect();
+    let mut rows: Vec<SweepRow> = rows.into_values().collect();
+    rows.sort_by_key(|r| {
+        let i = first.iter().position(|&b| b == r.values[0].to_bits());
+        (r.chain, i)
+    });
+    Ok((params, rows))
+}
+
 /// A progress bar for `total` points, drawn only when stderr is a terminal.
 pub fn progress_bar(total: u64) -> ProgressBar {
     let pb = ProgressBar::new(total);
@@ -349,20 +734,17 @@ fn csv_text(s: &str) -> String {
     }
 }
 
-/// Writes `sweep.csv`: the parameter values, status, objective, stride,
-/// cycle, speed, L1, L2, the phase durations, (contact-implicit runs) the
-/// double support inside each phase and the potential contact's impulse,
-/// peak shoulder moment, work–energy
-/// residual, post-check result, iterations, solve time and error.
-/// Empty cells where a point has no value.
-pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::io::Result<()> {
-    let phase_names: Vec<String> = rows
-        .iter()
-        .filter_map(|r| r.summary.as_ref())
-        .map(|s| s.phase_names.clone())
-        .max_by_key(|n| n.len())
-        .unwrap_or_default();
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+/// Phases per cycle the CSV has columns for (the four-phase style).
+pub const CSV_PHASES: usize = 4;
+/// Phases of the contact-implicit statement (two-phase style) with a
+/// double-support column.
+pub const CSV_CONTACT_IMPLICIT_PHASES: usize = 2;
+
+/// The header of `sweep.csv` for `params`: the swept keys, then a fixed set
+/// of columns whatever the results (so files of different sweeps and of
+/// failed points line up), none with spaces. Phase k is the k-th phase of
+/// the style's sequence, named in the `phases` column.
+pub fn csv_header(params: &[ParamRange]) -> Vec<String> {
     let mut header: Vec<String> = params.iter().map(|p| csv_text(&p.path)).collect();
     header.extend(
         [
@@ -376,25 +758,15 @@ pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::
             "speed_m_per_s",
             "l1_m",
             "l2_m",
+            "phases",
         ]
         .map(String::from),
     );
-    header.extend(phase_names.iter().map(|n| format!("t_{n}_s")));
-    // contact-implicit runs: the double support found inside each phase
-    let with_ds = rows
-        .iter()
-        .filter_map(|r| r.summary.as_ref())
-        .any(|s| !s.double_support_s.is_empty());
-    let n_ds = if with_ds { phase_names.len() } else { 0 };
+    header.extend((1..=CSV_PHASES).map(|k| format!("t_phase{k}_s")));
+    header
+        .extend((1..=CSV_CONTACT_IMPLICIT_PHASES).map(|k| format!("double_support_in_phase{k}_s")));
     header.extend(
-        phase_names[..n_ds]
-            .iter()
-            .map(|n| format!("double_support_in_{n}_s")),
-    );
-    header.extend(
-        phase_names[..n_ds]
-            .iter()
-            .map(|n| format!("potential_impulse_in_{n}_n_s")),
+        (1..=CSV_CONTACT_IMPLICIT_PHASES).map(|k| format!("potential_impulse_in_phase{k}_n_s")),
     );
     header.extend(
         [
@@ -408,67 +780,105 @@ pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::
         ]
         .map(String::from),
     );
-    writeln!(f, "{}", header.join(","))?;
-    for r in rows {
-        let mut cells: Vec<String> = r.values.iter().map(|&v| csv_num(v)).collect();
-        cells.push(r.chain.to_string());
-        cells.push(csv_text(&r.status));
-        cells.push(r.success.to_string());
-        cells.push(r.warm_started.to_string());
-        match &r.summary {
-            Some(s) => {
-                for v in [
-                    s.objective,
-                    s.stride_length_m,
-                    s.cycle_time_s,
-                    s.speed_m_per_s,
-                    s.step_lengths_m[0],
-                    s.step_lengths_m[1],
-                ] {
-                    cells.push(csv_num(v));
-                }
-                for i in 0..phase_names.len() {
-                    cells.push(
-                        s.phase_durations_s
-                            .get(i)
-                            .map(|&v| csv_num(v))
-                            .unwrap_or_default(),
-                    );
-                }
-                for v in [&s.double_support_s, &s.potential_impulse_n_s] {
-                    for i in 0..n_ds {
-                        cells.push(v.get(i).map(|&x| csv_num(x)).unwrap_or_default());
-                    }
-                }
-                cells.push(csv_num(s.peak_shoulder_moment_nm));
-                cells.push(csv_num(s.work_energy_residual));
-                cells.push(s.checks_passed.to_string());
-                cells.push(s.iterations.to_string());
-                cells.push(csv_num(s.solve_seconds));
-            }
-            None => {
-                cells.extend(std::iter::repeat_n(
-                    String::new(),
-                    6 + phase_names.len() + 2 * n_ds + 5,
-                ));
-            }
-        }
-        cells.push(r.error.as_deref().map(csv_text).unwrap_or_default());
-        cells.push(r.note.as_deref().map(csv_text).unwrap_or_default());
-        writeln!(f, "{}", cells.join(","))?;
-    }
-    f.flush()
+    header
 }
 
-/// Writes `sweep.svg`: objective, stride and speed against the first
-/// parameter, one curve per chain; points that did not converge are left out
-/// (gaps in the curves).
-pub fn plot(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> Result<(), PlotError> {
+/// The cells of one row of `sweep.csv`, in [`csv_header`] order (empty
+/// where the point has no value).
+pub fn csv_row(r: &SweepRow) -> Vec<String> {
+    let mut cells: Vec<String> = r.values.iter().map(|&v| csv_num(v)).collect();
+    cells.push(r.chain.to_string());
+    cells.push(csv_text(&r.status));
+    cells.push(r.success.to_string());
+    cells.push(r.warm_started.to_string());
+    let per_phase = |v: Option<&Vec<f64>>, n: usize| -> Vec<String> {
+        (0..n)
+            .map(|i| {
+                v.and_then(|v| v.get(i))
+                    .map(|&x| csv_num(x))
+                    .unwrap_or_default()
+            })
+            .collect()
+    };
+    let s = r.summary.as_ref();
+    let num = |f: fn(&Summary) -> f64| s.map(|s| csv_num(f(s))).unwrap_or_default();
+    cells.push(num(|s| s.objective));
+    cells.push(num(|s| s.stride_length_m));
+    cells.push(num(|s| s.cycle_time_s));
+    cells.push(num(|s| s.speed_m_per_s));
+    cells.push(num(|s| s.step_lengths_m[0]));
+    cells.push(num(|s| s.step_lengths_m[1]));
+    cells.push(
+        s.map(|s| csv_text(&s.phase_names.join(";")))
+            .unwrap_or_default(),
+    );
+    cells.extend(per_phase(s.map(|s| &s.phase_durations_s), CSV_PHASES));
+    cells.extend(per_phase(
+        s.map(|s| &s.double_support_s),
+        CSV_CONTACT_IMPLICIT_PHASES,
+    ));
+    cells.extend(per_phase(
+        s.map(|s| &s.potential_impulse_n_s),
+        CSV_CONTACT_IMPLICIT_PHASES,
+    ));
+    cells.push(num(|s| s.peak_shoulder_moment_nm));
+    cells.push(num(|s| s.work_energy_residual));
+    cells.push(s.map(|s| s.checks_passed.to_string()).unwrap_or_default());
+    cells.push(s.map(|s| s.iterations.to_string()).unwrap_or_default());
+    cells.push(num(|s| s.solve_seconds));
+    cells.push(r.error.as_deref().map(csv_text).unwrap_or_default());
+    cells.push(r.note.as_deref().map(csv_text).unwrap_or_default());
+    cells
+}
+
+/// Writes `sweep.csv` atomically: [`csv_header`], then one [`csv_row`] per
+/// point.
+pub fn write_csv(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> std::io::Result<()> {
+    let mut text = csv_header(params).join(",");
+    text.push('\n');
+    for r in rows {
+        text.push_str(&csv_row(r).join(","));
+        text.push('\n');
+    }
+    crate::output::write_atomically(path, |tmp| {
+        std::fs::write(tmp, &text).map_err(OutputIo::from)
+    })
+    .map_err(|e| e.0)
+}
+
+/// An I/O error passed through [`crate::output::write_atomically`].
+struct OutputIo(std::io::Error);
+
+impl From<std::io::Error> for OutputIo {
+    fn from(e: std::io::Error) -> Self {
+        OutputIo(e)
+    }
+}
+
+impl From<crate::output::OutputError> for OutputIo {
+    fn from(e: crate::output::OutputError) -> Self {
+        match e {
+            crate::output::OutputError::Io { source, .. } => OutputIo(source),
+            other => OutputIo(std::io::Error::other(other.to_string())),
+        }
+    }
+}
+
+/// Writes `sweep.svg` (atomically): objective, stride and speed against the
+/// first parameter, one curve per chain. A point that did not converge
+/// leaves a gap in its curve and is marked by a vertical line labelled
+/// "failed" with its status, so no point disappears silently.
+pub fn plot(
+    rows: &[SweepRow],
+    params: &[ParamRange],
+    path: &Path,
+) -> Result<(), crate::output::OutputError> {
     let Some(p0) = params.first() else {
         return Err(PlotError::InvalidData {
             what: "sweep".into(),
             reason: "no parameter".into(),
-        });
+        }
+        .into());
     };
     let nchains = rows.iter().map(|r| r.chain + 1).max().unwrap_or(0);
     let quantity = |title: &str, unit: &str, f: fn(&Summary) -> f64| Panel {
@@ -511,10 +921,43 @@ pub fn plot(rows: &[SweepRow], params: &[ParamRange], path: &Path) -> Result<(),
             quantity("stride L1+L2", "stride [m]", |s| s.stride_length_m),
             quantity("average speed", "speed [m/s]", |s| s.speed_m_per_s),
         ],
-        markers: vec![],
+        markers: failure_markers(rows, params),
         show_points: true,
     };
-    plot_panels(&fig, path)
+    crate::output::write_atomically(path, |tmp| plot_panels(&fig, tmp).map_err(Into::into))
+}
+
+/// One marker per failed point of the first parameter: its value and the
+/// statuses there (with the other parameters' values on a grid).
+fn failure_markers(rows: &[SweepRow], params: &[ParamRange]) -> Vec<VerticalMarker> {
+    let mut markers: Vec<VerticalMarker> = Vec::new();
+    for r in rows.iter().filter(|r| !r.success) {
+        let Some(&x) = r.values.first() else {
+            continue;
+        };
+        let what = if params.len() > 1 {
+            let rest = params[1..]
+                .iter()
+                .zip(&r.values[1..])
+                .map(|(p, v)| format!("{}={v:.4}", p.path))
+                .collect::<Vec<_>>()
+                .join(", ");
+            format!("{} at {rest}", r.status)
+        } else {
+            r.status.clone()
+        };
+        match markers.iter_mut().find(|m| m.x == x) {
+            Some(m) => {
+                m.label.push_str("; ");
+                m.label.push_str(&what);
+            }
+            None => markers.push(VerticalMarker {
+                x,
+                label: format!("failed: {what}"),
+            }),
+        }
+    }
+    markers
 }
 
 #[cfg(test)]
@@ -634,14 +1077,15 @@ mod tests {
         assert_eq!(lines.len(), 13);
         let ncol = lines[0].split(',').count();
         assert!(lines[0].starts_with("model.body_mass_kg,model.crutch_shortening_m,chain,status"));
-        assert!(lines[0].contains("t_stance-on-feet_s"));
-        assert!(!lines[0].contains("double_support_in"));
+        assert!(lines[0].contains(",t_phase1_s,t_phase2_s,t_phase3_s,t_phase4_s,"));
+        assert!(!lines[0].contains(' '), "{}", lines[0]);
         for l in &lines[1..] {
             if !l.contains('"') {
                 assert_eq!(l.split(',').count(), ncol, "{l}");
             }
         }
-        // contact-implicit summaries add a double-support column per phase
+        // contact-implicit summaries fill the double-support columns, and
+        // the columns stay the same
         let mut rows_ds = rows.clone();
         for r in rows_ds.iter_mut() {
             if let Some(s) = r.summary.as_mut() {
@@ -652,10 +1096,10 @@ mod tests {
         write_csv(&rows_ds, &params, &dir.join("sweep_ds.csv")).unwrap();
         let csv = std::fs::read_to_string(dir.join("sweep_ds.csv")).unwrap();
         let lines: Vec<&str> = csv.lines().collect();
-        assert!(lines[0].contains("double_support_in_stance-on-feet_s"));
+        assert!(lines[0].contains("double_support_in_phase1_s"));
         let ncol_ds = lines[0].split(',').count();
-        assert!(lines[0].contains("potential_impulse_in_swing-on-crutches_n_s"));
-        assert_eq!(ncol_ds, ncol + 4);
+        assert!(lines[0].contains("potential_impulse_in_phase2_n_s"));
+        assert_eq!(ncol_ds, ncol);
         for l in &lines[1..] {
             if !l.contains('"') {
                 assert_eq!(l.split(',').count(), ncol_ds, "{l}");
@@ -668,6 +1112,186 @@ mod tests {
             assert!(c.texts.iter().any(|x| x == t), "missing {t}");
         }
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// Each new point is reported as it finishes; a rerun with some points
+    /// finished solves only the others and returns the finished rows as
+    /// they were; with every point finished nothing is solved.
+    #[test]
+    fn a_resumed_sweep_solves_only_the_unfinished_points() {
+        let base = RunConfig::default();
+        let params: Vec<ParamRange> = vec!["model.body_mass_kg=60:80:3".parse().unwrap()];
+        let solver = Analytic {
+            calls: AtomicUsize::new(0),
+        };
+        let reported = std::sync::Mutex::new(Vec::new());
+        let report = |r: &SweepRow| reported.lock().unwrap().push(r.clone());
+        let all = run_resuming(
+            &base,
+            &params,
+            &solver,
+            None,
+            &Finished::new(),
+            &report,
+            Shard::ALL,
+        )
+        .unwrap();
+        assert_eq!(solver.calls.load(Ordering::Relaxed), 3 + 1);
+        assert_eq!(reported.lock().unwrap().len(), 3);
+        // 60 kg finished, with a marked objective to see that it is kept
+        let mut kept = all[0].clone();
+        kept.summary.as_mut().unwrap().objective = -1.0;
+        let finished: Finished = [(point_key(&kept.values), kept)].into();
+        solver.calls.store(0, Ordering::Relaxed);
+        reported.lock().unwrap().clear();
+        let again = run_resuming(
+            &base,
+            &params,
+            &solver,
+            None,
+            &finished,
+            &report,
+            Shard::ALL,
+        )
+        .unwrap();
+        assert_eq!(solver.calls.load(Ordering::Relaxed), 2 + 1);
+        assert_eq!(again.len(), 3);
+        assert_eq!(again[0].summary.as_ref().unwrap().objective, -1.0);
+        assert_eq!(again[1..], all[1..]);
+        assert_eq!(reported.lock().unwrap().len(), 2);
+        let done: Finished = all
+            .iter()
+            .map(|r| (point_key(&r.values), r.clone()))
+            .collect();
+        solver.calls.store(0, Ordering::Relaxed);
+        let none = run_resuming(&base, &params, &solver, None, &done, &|_| {}, Shard::ALL).unwrap();
+        assert_eq!(solver.calls.load(Ordering::Relaxed), 0);
+        assert_eq!(none, all);
+    }
+
+    /// The progress file continues the same sweep only, and reads back
+    /// the rows it recorded, NaN numbers included.
+    #[test]
+    fn progress_file_resumes_the_same_sweep_only() {
+        let dir = std::env::temp_dir().join(format!("crutch_progress_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::remove_file(dir.join(ProgressFile::NAME)).ok();
+        let header = ProgressHeader {
+            params: vec!["model.body_mass_kg=60:80:3".parse().unwrap()],
+            base: "base".into(),
+            shard: None,
+        };
+        let (file, finished) = ProgressFile::open(&dir, &header).unwrap();
+        assert!(finished.is_empty());
+        let mut s = crate::summary::tests_support::example();
+        s.objective = f64::NAN;
+        let row = SweepRow {
+            values: vec![60.0],
+            chain: 0,
+            status: "MaxIterations".into(),
+            success: false,
+            warm_started: true,
+            summary: Some(s),
+            error: None,
+            note: None,
+        };
+        file.append(&row).unwrap();
+        drop(file);
+        // an interrupted write of the next point
+        let path = dir.join(ProgressFile::NAME);
+        let mut text = std::fs::read_to_string(&path).unwrap();
+        text.push_str("{\"values\":[70.0],\"cha");
+        std::fs::write(&path, &text).unwrap();
+        let (file, finished) = ProgressFile::open(&dir, &header).unwrap();
+        assert_eq!(finished.len(), 1);
+        let back = &finished[&point_key(&[60.0])];
+        assert!(back.summary.as_ref().unwrap().objective.is_nan());
+        assert_eq!(back.status, "MaxIterations");
+        file.append(&SweepRow {
+            values: vec![70.0],
+            ..row.clone()
+        })
+        .unwrap();
+        drop(file);
+        let (_, finished) = ProgressFile::open(&dir, &header).unwrap();
+        assert_eq!(finished.len(), 2);
+        let other = ProgressHeader {
+            base: "another base".into(),
+            ..header
+        };
+        assert!(matches!(
+            ProgressFile::open(&dir, &other),
+            Err(ProgressError::OtherSweep { .. })
+        ));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// The shards of a grid solve disjoint sets of chains that together
+    /// are the whole sweep, with the same rows.
+    #[test]
+    fn shards_split_the_grid_by_chain() {
+        let base = RunConfig::default();
+        let params: Vec<ParamRange> = vec![
+            "model.body_mass_kg=60:80:3".parse().unwrap(),
+            "model.crutch_shortening_m=0.02:0.05:4".parse().unwrap(),
+        ];
+        let solver = Analytic {
+            calls: AtomicUsize::new(0),
+        };
+        let whole = run(&base, &params, &solver, None).unwrap();
+        let mut joined = Vec::new();
+        for k in 1..=3 {
+            let shard: Shard = format!("{k}/3").parse().unwrap();
+            let rows = run_resuming(
+                &base,
+                &params,
+                &solver,
+                None,
+                &Finished::new(),
+                &|_| {},
+                shard,
+            )
+            .unwrap();
+            assert_eq!(rows.len(), shard.points(&params));
+            assert!(rows.iter().all(|r| shard.has_chain(r.chain)));
+            joined.extend(rows);
+        }
+        joined.sort_by_key(|r| r.chain);
+        assert_eq!(joined, whole);
+        for bad in ["0/3", "4/3", "1", "a/b", "1/0"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn grids_are_checked_before_solving() {
+        let p = |s: &str| s.parse::<ParamRange>().unwrap();
+        let e = check_grid(&[
+            p("model.body_mass_kg=60:90:4"),
+            p("model.body_mass_kg=1:2:2"),
+        ])
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("model.body_mass_kg") && e.contains("2 times"),
+            "{e}"
+        );
+        let e = check_grid(&[p("model.body_mass_kg=60:90:200"), p("model.n_hip=0:4:200")])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("200 × 200") && e.contains("10000"), "{e}");
+        assert_eq!(
+            check_grid(&[p("model.body_mass_kg=60:90:100"), p("model.n_hip=0:4:100")]).unwrap(),
+            10_000
+        );
+        for huge in [
+            "a=1:2:100000000000",
+            "a=1:2:18446744073709551615",
+            "a=1:2:1e11",
+        ] {
+            let e = huge.parse::<ParamRange>().unwrap_err().to_string();
+            assert!(e.contains("10000"), "{huge}: {e}");
+        }
     }
 
     #[test]

@@ -32,7 +32,13 @@ fn default_config_round_trips_through_the_binary() {
     let dir = tmpdir("roundtrip");
     let file = dir.join("default.toml");
     std::fs::write(&file, &printed).unwrap();
-    let back = run(&["--config", file.to_str().unwrap(), "--print-config"]);
+    // from the file's directory: relative paths in a config (output.dir)
+    // resolve against it, so the printed `dir = "results"` reads back as is
+    let back = bin()
+        .current_dir(&dir)
+        .args(["--config", "default.toml", "--print-config"])
+        .output()
+        .expect("binary runs");
     assert!(back.status.success(), "{}", text(&back.stderr));
     assert_eq!(
         text(&back.stdout),
@@ -300,44 +306,31 @@ fn sweep_writes_csv_and_svg_and_records_failures() {
 
 /// The shipped four-phase configuration parses, selects the moment-step
 /// lift-offs and the flexed/extended modes, and names a reference solution
-/// that exists (paths are relative to the workspace root, where
-/// `cargo run` is started).
+/// that exists (its path is relative to the config file's directory).
 #[test]
 fn shipped_four_phase_config_is_valid() {
     use crutch_model::config::{LiftOffKind, RunConfig, StyleKind};
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let text = std::fs::read_to_string(format!(
-        "{}/configs/four_phase.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
-    let cfg = RunConfig::from_toml_str(&text).unwrap();
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/four_phase.toml");
+    let cfg = RunConfig::from_file(std::path::Path::new(file)).unwrap();
     assert_eq!(cfg.gait.style, StyleKind::FourPhase);
     assert_eq!(cfg.gait.lift_off, LiftOffKind::MomentStep);
     let guess = cfg.gait.reference_guess.expect("a reference guess");
-    assert!(
-        std::path::Path::new(root).join(&guess).is_file(),
-        "{guess} is missing"
-    );
+    assert!(std::path::Path::new(&guess).is_file(), "{guess} is missing");
 }
 
-/// The four-phase style end to end from the command line, as the crate
-/// README gives it (run from the workspace root): the shipped
+/// The four-phase style end to end from the command line: the shipped
 /// configuration solves the periodic four-phase cycle on 80 → 160
 /// intervals, passes every post-check (exit 0) and writes a summary with
-/// both double supports and about 13× the two-phase cost.
+/// both double supports and about 13× the two-phase cost. It runs from a
+/// directory other than the workspace root: the config's reference path is
+/// relative to the config file.
 #[test]
 fn four_phase_cycle_runs_from_the_command_line() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let config = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/four_phase.toml");
     let out_dir = tmpdir("four_phase");
     let out = bin()
-        .current_dir(root)
-        .args([
-            "--config",
-            "crates/crutch-model/configs/four_phase.toml",
-            "--out",
-            out_dir.to_str().unwrap(),
-        ])
+        .current_dir(&out_dir)
+        .args(["--config", config, "--out", out_dir.to_str().unwrap()])
         .output()
         .expect("binary runs");
     assert!(out.status.success(), "{}", text(&out.stderr));
@@ -357,4 +350,449 @@ fn four_phase_cycle_runs_from_the_command_line() {
     assert_eq!(d.len(), 4);
     assert!(d[1] > 0.03 && d[3] > 0.3, "double supports {d:?}");
     std::fs::remove_dir_all(&out_dir).ok();
+}
+
+/// Runs the binary with a config file written to a fresh directory; returns
+/// the output and the directory (which holds the config and is `--out`).
+fn run_with_config(tag: &str, body: &str, args: &[&str]) -> (Output, PathBuf) {
+    let dir = tmpdir(tag);
+    let file = dir.join("cfg.toml");
+    std::fs::write(&file, body).unwrap();
+    let mut all = vec!["--config", file.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let dir_s = dir.to_str().unwrap().to_string();
+    let out = bin()
+        .args(&all)
+        .args(["--out", &dir_s])
+        .output()
+        .expect("binary runs");
+    (out, dir)
+}
+
+fn assert_exit_2_naming(out: &Output, must_name: &str, what: &str) {
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{what}: {err}");
+    assert!(
+        err.contains(must_name),
+        "{what}: does not name `{must_name}`: {err}"
+    );
+    assert!(!err.contains("panicked"), "{what}: {err}");
+    assert!(
+        !text(&out.stdout).contains("iter    objective"),
+        "{what}: a solve started"
+    );
+}
+
+#[test]
+fn sweep_with_a_repeated_key_exits_2_naming_it() {
+    let dir = tmpdir("sweep_dup");
+    let out = run(&[
+        "sweep",
+        "--param",
+        "model.body_mass_kg=60:70:2",
+        "--param",
+        "model.body_mass_kg=80:90:2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_exit_2_naming(&out, "model.body_mass_kg", "repeated key");
+    assert!(
+        text(&out.stderr).contains("2 times"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(!dir.join("sweep.csv").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn sweep_with_a_huge_count_or_grid_exits_2() {
+    for count in ["100000000000", "18446744073709551615", "1e11"] {
+        let arg = format!("model.body_mass_kg=60:90:{count}");
+        let out = run(&["sweep", "--param", &arg, "--out", "/tmp"]);
+        assert_exit_2_naming(&out, "10000", &arg);
+    }
+    let out = run(&[
+        "sweep",
+        "--param",
+        "model.body_mass_kg=60:90:1000",
+        "--param",
+        "model.n_hip=0:4:1000",
+        "--out",
+        "/tmp",
+    ]);
+    assert_exit_2_naming(&out, "1000 × 1000", "1000 × 1000 grid");
+}
+
+#[test]
+fn bounds_that_are_not_pairs_are_refused_naming_the_field() {
+    bad_config(
+        "[gait.bounds]\nsigma_deg = [-60, 0, 60]\n",
+        "gait.bounds.sigma_deg",
+    );
+    bad_config("[gait.bounds]\ntau_nm = [200]\n", "gait.bounds.tau_nm");
+    bad_config(
+        "[gait.bounds]\nl2_m = [0.2, 1.6, 2.0, 3.0]\n",
+        "gait.bounds.l2_m",
+    );
+}
+
+/// Every point fails (one solver iteration allowed): the sweep exits 1,
+/// sweep.csv has the same fixed columns as any other sweep, and sweep.svg
+/// marks the failed points.
+#[test]
+fn sweep_in_which_every_point_fails_exits_1_and_marks_the_points() {
+    let params = ["model.body_mass_kg=60:80:2"];
+    let (out, dir) = run_with_config(
+        "sweep_all_fail",
+        "[solver]\nmax_iter = 1\n",
+        &["sweep", "--param", params[0], "--nodes", "4"],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}\n{}",
+        text(&out.stdout),
+        text(&out.stderr)
+    );
+    assert!(text(&out.stderr).contains("no point of the sweep converged"));
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    let ranges: Vec<crutch_model::sweep::ParamRange> =
+        params.iter().map(|p| p.parse().unwrap()).collect();
+    assert_eq!(lines[0], crutch_model::sweep::csv_header(&ranges).join(","));
+    assert!(!lines[0].contains(' '), "{}", lines[0]);
+    assert_eq!(lines.len(), 3, "{csv}");
+    let ncol = lines[0].split(',').count();
+    for l in &lines[1..] {
+        assert!(l.contains(",false,"), "{l}");
+        if !l.contains('"') {
+            assert_eq!(l.split(',').count(), ncol, "{l}");
+        }
+    }
+    let svg =
+        crutch_model::plots::svg_census(&std::fs::read_to_string(dir.join("sweep.svg")).unwrap());
+    let marks = svg.texts.iter().filter(|t| t.contains("failed")).count();
+    // one marker per failed value, labelled in each of the three panels
+    assert_eq!(marks, 2 * 3, "{:?}", svg.texts);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn physically_meaningless_values_are_refused_naming_the_field() {
+    bad_config("[model]\nknee_angle_deg = 200.0\n", "model.knee_angle_deg");
+    bad_config("[model]\nbody_mass_kg = 1e-300\n", "model.body_mass_kg");
+    bad_config("[model]\nheight_m = 1e10\n", "model.height_m");
+    bad_config("[model]\nkafo_mass_kg = 1e10\n", "model.kafo_mass_kg");
+    bad_config("[output]\ndir = \"\"\n", "output.dir");
+    let (out, dir) = run_with_config("hip_frac", "[model]\nhip_height_frac = 0.9\n", &[]);
+    assert_exit_2_naming(&out, "model.hip_height_frac", "hip_height_frac = 0.9");
+    assert!(
+        !text(&out.stderr).contains("shoulder_height_frac"),
+        "{}",
+        text(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+    let out = run(&["--nodes", "0", "--out", "/tmp"]);
+    assert_exit_2_naming(&out, "--nodes", "--nodes 0");
+    assert!(!text(&out.stderr).contains("initial_intervals"));
+}
+
+#[test]
+fn sizes_have_upper_limits() {
+    let out = run(&["--nodes", "100000", "--out", "/tmp"]);
+    assert_exit_2_naming(&out, "--nodes", "--nodes 100000");
+    bad_config(
+        "[output]\nstick_frames = 100000000000\n",
+        "output.stick_frames",
+    );
+    bad_config(
+        "[output]\nresample_points_per_phase = 100000000000\n",
+        "output.resample_points_per_phase",
+    );
+    bad_config("[mesh]\nmax_intervals = 100000\n", "mesh.max_intervals");
+}
+
+/// A missing, unreadable or ill-fitting reference guess is a configuration
+/// error (exit 2) found before any solve, and the outputs of a previous run
+/// in the directory are left as they were.
+#[test]
+fn bad_reference_guess_exits_2_and_keeps_previous_outputs() {
+    let dir = tmpdir("refguess");
+    for f in ["summary.json", "solution.json", "trajectories.csv"] {
+        std::fs::write(dir.join(f), "previous run").unwrap();
+    }
+    std::fs::write(dir.join("not_json.json"), "this is not JSON").unwrap();
+    std::fs::write(dir.join("empty.json"), "{}").unwrap();
+    for (guess, what) in [
+        ("missing.json", "readable"),
+        ("not_json.json", "JSON"),
+        ("empty.json", "phases"),
+    ] {
+        let file = dir.join("cfg.toml");
+        std::fs::write(
+            &file,
+            format!("[gait]\nstyle = \"four-phase\"\nreference_guess = \"{guess}\"\n"),
+        )
+        .unwrap();
+        let out = run(&[
+            "--config",
+            file.to_str().unwrap(),
+            "--nodes",
+            "4",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert_exit_2_naming(&out, "gait.reference_guess", guess);
+        assert!(text(&out.stderr).contains(what), "{}", text(&out.stderr));
+        // resolved against the config file's directory
+        assert!(
+            text(&out.stderr).contains(dir.join(guess).to_str().unwrap()),
+            "{}",
+            text(&out.stderr)
+        );
+        for f in ["summary.json", "solution.json", "trajectories.csv"] {
+            assert_eq!(
+                std::fs::read_to_string(dir.join(f)).unwrap(),
+                "previous run",
+                "{f} changed by {guess}"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A bad output directory is found before solving (the probe cannot create
+/// a directory under a regular file).
+#[test]
+fn bad_out_is_refused_before_solving() {
+    let dir = tmpdir("bad_out");
+    let file = dir.join("a_file");
+    std::fs::write(&file, "").unwrap();
+    let target = file.join("sub");
+    let out = run(&["--nodes", "4", "--out", target.to_str().unwrap()]);
+    assert_exit_2_naming(&out, "--out", "--out under a file");
+    let out = run(&[
+        "sweep",
+        "--param",
+        "model.body_mass_kg=60:70:2",
+        "--out",
+        target.to_str().unwrap(),
+    ]);
+    assert_exit_2_naming(&out, "--out", "sweep --out under a file");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `output.dir` in a config file is relative to the file's directory, not
+/// to the working directory; `--out` stays relative to the working
+/// directory.
+#[test]
+fn relative_paths_resolve_against_the_config_file() {
+    let dir = tmpdir("relative");
+    let sub = dir.join("sub");
+    std::fs::create_dir_all(&sub).unwrap();
+    std::fs::write(sub.join("cfg.toml"), "[output]\ndir = \"out\"\n").unwrap();
+    let out = bin()
+        .current_dir(&dir)
+        .args(["--config", "sub/cfg.toml", "--print-config"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("dir = \"sub/out\""),
+        "{}",
+        text(&out.stdout)
+    );
+    let out = bin()
+        .current_dir(&dir)
+        .args([
+            "--config",
+            "sub/cfg.toml",
+            "--out",
+            "here",
+            "--print-config",
+        ])
+        .output()
+        .unwrap();
+    assert!(text(&out.stdout).contains("dir = \"here\""));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Outputs are written under temporary names and renamed into place: after
+/// a run no temporary file is left, and every file is the new run's.
+#[test]
+fn outputs_replace_previous_ones_atomically() {
+    let dir = tmpdir("atomic");
+    for f in crutch_model::output::RUN_FILES {
+        std::fs::write(dir.join(f), "previous run").unwrap();
+    }
+    let (out, dir) = run_with_config(
+        "atomic",
+        "[solver]\nmax_iter = 3\nprint_level = 0\n",
+        &["--nodes", "4"],
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    for f in crutch_model::output::RUN_FILES {
+        let t = std::fs::read_to_string(dir.join(f)).unwrap();
+        assert_ne!(t, "previous run", "{f} not replaced");
+    }
+    let leftovers: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp-") || n.contains("probe"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A sweep records each finished point in sweep.jsonl as it completes; run
+/// again into the same directory it skips the recorded points (a recorded
+/// value marked here shows up unchanged in sweep.csv), solves the rest,
+/// and a different sweep into the same directory is refused.
+#[test]
+fn sweep_resumes_by_skipping_finished_points() {
+    let dir = tmpdir("resume");
+    let sweep = |param: &str, extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "--param",
+            param,
+            "--nodes",
+            "4",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        run(&args)
+    };
+    let param = "model.body_mass_kg=60:80:2";
+    let out = sweep(param, &[]);
+    assert!(
+        matches!(out.status.code(), Some(0) | Some(1)),
+        "{}",
+        text(&out.stderr)
+    );
+    let progress = dir.join("sweep.jsonl");
+    let lines: Vec<String> = std::fs::read_to_string(&progress)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
+    assert_eq!(lines.len(), 1 + 2, "header and one line per point");
+    // not a terminal: one plain progress line per point
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("point 1/2 done: model.body_mass_kg=")
+            && err.contains("point 2/2 done: model.body_mass_kg="),
+        "{err}"
+    );
+    // as if interrupted after the first point, whose objective is marked
+    let mut first: serde_json::Value = serde_json::from_str(&lines[1]).unwrap();
+    first["summary"]["objective"] = serde_json::json!(123456.5);
+    first["status"] = serde_json::json!("Success");
+    first["success"] = serde_json::json!(true);
+    std::fs::write(&progress, format!("{}\n{}\n", lines[0], first)).unwrap();
+    let out = sweep(param, &[]);
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("resuming: 1 of 2 points already finished"),
+        "{stdout}"
+    );
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(csv.contains(",123456.5,"), "{csv}");
+    let n = std::fs::read_to_string(&progress).unwrap().lines().count();
+    assert_eq!(n, 3, "the resumed point was appended");
+    let out = sweep("model.body_mass_kg=60:90:2", &[]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("different sweep"));
+    let out = sweep("model.body_mass_kg=60:90:2", &["--restart"]);
+    assert!(
+        matches!(out.status.code(), Some(0) | Some(1)),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(
+        !std::fs::read_to_string(dir.join("sweep.csv"))
+            .unwrap()
+            .contains("123456.5")
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `--shard K/N` runs as separate processes, and `sweep merge` of their
+/// directories gives the unsharded sweep's sweep.csv (every column but the
+/// wall times); an incomplete set of shards is refused.
+#[test]
+fn sharded_sweep_merges_to_the_unsharded_sweep() {
+    let dir = tmpdir("shards");
+    let grid = [
+        "--param",
+        "model.body_mass_kg=60:80:2",
+        "--param",
+        "model.kafo_mass_kg=1.5:2.5:2",
+        "--nodes",
+        "4",
+    ];
+    let sweep = |out: &std::path::Path, extra: &[&str]| {
+        let mut args = vec!["sweep"];
+        args.extend_from_slice(&grid);
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+        let o = run(&args);
+        assert!(
+            matches!(o.status.code(), Some(0) | Some(1)),
+            "{}",
+            text(&o.stderr)
+        );
+        o
+    };
+    sweep(&dir.join("whole"), &[]);
+    for k in 1..=2 {
+        let shard = format!("{k}/2");
+        let out = sweep(&dir.join(format!("shard-{k}")), &["--shard", &shard]);
+        assert!(text(&out.stdout).contains(&format!("shard {k}/2 of a 4-point grid")));
+    }
+    let merged = dir.join("merged");
+    let out = run(&[
+        "sweep",
+        "merge",
+        dir.join("shard-1").to_str().unwrap(),
+        dir.join("shard-2").to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert!(
+        matches!(out.status.code(), Some(0) | Some(1)),
+        "{}",
+        text(&out.stderr)
+    );
+    // the wall time is the only column that may differ
+    let without_time = |p: std::path::PathBuf| -> Vec<String> {
+        let csv = std::fs::read_to_string(p).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let t = header.iter().position(|h| *h == "solve_seconds").unwrap();
+        csv.lines()
+            .map(|l| {
+                l.split(',')
+                    .enumerate()
+                    .filter(|(i, _)| *i != t)
+                    .map(|(_, c)| c)
+                    .collect::<Vec<_>>()
+                    .join(",")
+            })
+            .collect()
+    };
+    let whole = without_time(dir.join("whole/sweep.csv"));
+    assert_eq!(whole.len(), 1 + 4);
+    assert_eq!(without_time(merged.join("sweep.csv")), whole);
+    let out = run(&[
+        "sweep",
+        "merge",
+        dir.join("shard-1").to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_exit_2_naming(&out, "2/2", "a missing shard");
+    std::fs::remove_dir_all(&dir).ok();
 }
