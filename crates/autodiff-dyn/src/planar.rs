@@ -176,6 +176,9 @@ struct Body {
 pub struct PlanarModel {
     base: Option<BaseKind>,
     bodies: Vec<Body>,
+    /// Point masses ([`PlanarModel::add_point_mass`]): mass elements with
+    /// zero inertia, located like points.
+    point_masses: Vec<Body>,
     points: Vec<(usize, Anchor)>,
     gravity: [f64; 2],
 }
@@ -250,6 +253,7 @@ impl PlanarModel {
         PlanarModel {
             base: None,
             bodies: Vec::new(),
+            point_masses: Vec::new(),
             points: Vec::new(),
             gravity: [0.0, -9.81],
         }
@@ -365,6 +369,43 @@ impl PlanarModel {
         Ok(PointId(self.points.len() - 1))
     }
 
+    /// Fix a point mass `mass` \[kg\] on `body` at local vector `local`
+    /// from its CoM (reference pose) \[m\]. It is part of the mass matrix,
+    /// the velocity product, gravity, both energies, the total mass and the
+    /// system CoM, exactly as a body of that mass with zero inertia about
+    /// its own centre would be (so a hip mass need not be lumped into a leg
+    /// by hand with the parallel-axis theorem). The body's own
+    /// [`PlanarModel::mass_properties`] are unchanged.
+    pub fn add_point_mass(
+        &mut self,
+        body: BodyId,
+        local: [f64; 2],
+        mass: f64,
+    ) -> Result<(), Error> {
+        let coord = self.body(body, "body")?.coord;
+        check_vec("local", local)?;
+        check_mass(mass, 0.0)?;
+        let com = self.bodies[body.0].com.plus(body.0, local);
+        self.point_masses.push(Body {
+            mass,
+            inertia: 0.0,
+            parent: None,
+            coord,
+            com,
+        });
+        Ok(())
+    }
+
+    /// Number of point masses added with [`PlanarModel::add_point_mass`].
+    pub fn num_point_masses(&self) -> usize {
+        self.point_masses.len()
+    }
+
+    /// Every mass element: the bodies, then the point masses.
+    fn mass_elements(&self) -> impl Iterator<Item = &Body> {
+        self.bodies.iter().chain(self.point_masses.iter())
+    }
+
     fn body(&self, b: BodyId, name: &'static str) -> Result<&Body, Error> {
         self.bodies.get(b.0).ok_or(Error::NoSuchBody {
             name,
@@ -431,9 +472,9 @@ impl PlanarModel {
         Ok((b.mass, b.inertia))
     }
 
-    /// Total mass \[kg\].
+    /// Total mass \[kg\] (bodies and point masses).
     pub fn total_mass(&self) -> f64 {
-        self.bodies.iter().map(|b| b.mass).sum()
+        self.mass_elements().map(|b| b.mass).sum()
     }
 
     fn check_q(&self, q: usize) -> Result<(), Error> {
@@ -657,7 +698,7 @@ impl PlanarModel {
         m.fill(D::zero());
         let tr = self.translation();
         self.with_trig(q, |sc| {
-            for b in &self.bodies {
+            for b in self.mass_elements() {
                 let mb = b.mass;
                 if tr {
                     m[0] += mb;
@@ -705,7 +746,7 @@ impl PlanarModel {
         check_len("k", k.len(), q.len())?;
         k.fill(D::zero());
         self.with_trig(q, |sc| {
-            for b in &self.bodies {
+            for b in self.mass_elements() {
                 let a = self.anchor_bias(&b.com, qd, sc);
                 let f = [a[0] * b.mass, a[1] * b.mass];
                 self.add_anchor_transpose(&b.com, sc, f, k);
@@ -726,7 +767,7 @@ impl PlanarModel {
         out.fill(D::zero());
         let g = self.gravity;
         self.with_trig(q, |sc| {
-            for b in &self.bodies {
+            for b in self.mass_elements() {
                 let f = [D::from(b.mass * g[0]), D::from(b.mass * g[1])];
                 self.add_anchor_transpose(&b.com, sc, f, out);
             }
@@ -760,7 +801,7 @@ impl PlanarModel {
         let g = self.gravity;
         let z = D::zero();
         self.with_trig(q, |sc| {
-            for b in &self.bodies {
+            for b in self.mass_elements() {
                 let mb = b.mass;
                 let terms = &b.com.terms;
                 // rotated term vectors r_t = R(θ) s_t; u_t = ∂r_t/∂θ = perp(r_t)
@@ -912,7 +953,7 @@ impl PlanarModel {
         check_len("qd", qd.len(), q.len())?;
         Ok(self.with_trig(q, |sc| {
             let mut t = D::zero();
-            for b in &self.bodies {
+            for b in self.mass_elements() {
                 let v = self.anchor_velocity(&b.com, qd, sc);
                 let w = qd[b.coord];
                 t += (v[0] * v[0] + v[1] * v[1]) * (0.5 * b.mass) + w * w * (0.5 * b.inertia);
@@ -931,7 +972,7 @@ impl PlanarModel {
         let g = self.gravity;
         Ok(self.with_trig(q, |sc| {
             let mut v = D::zero();
-            for b in &self.bodies {
+            for b in self.mass_elements() {
                 let p = self.anchor_position(&b.com, q, sc);
                 v -= p[0] * (b.mass * g[0]) + p[1] * (b.mass * g[1]);
             }
@@ -952,7 +993,7 @@ impl PlanarModel {
         }
         Ok(self.with_trig(q, |sc| {
             let mut c = [D::zero(), D::zero()];
-            for b in &self.bodies {
+            for b in self.mass_elements() {
                 let p = self.anchor_position(&b.com, q, sc);
                 c[0] += p[0] * (b.mass / mt);
                 c[1] += p[1] * (b.mass / mt);
@@ -1023,6 +1064,188 @@ impl PlanarModel {
             }
             Ok(())
         })
+    }
+}
+
+impl PlanarModel {
+    /// Perfectly inelastic impact of the points `strike` (each becomes
+    /// pinned: its velocity after the impact is zero; every other point is
+    /// free). The configuration `q` is continuous through the impact; the
+    /// velocities jump from `qd_minus` to `qd_plus` under impulses `Λ`
+    /// \[N s\] applied at the striking points by the environment:
+    ///
+    /// ```text
+    /// M (q̇⁺ − q̇⁻) = Cᵀ Λ,   C q̇⁺ = 0        (C = stacked point Jacobians)
+    /// ⇔  [M  −Cᵀ] [q̇⁺]   [M q̇⁻]
+    ///    [C   0 ] [Λ ] = [ 0  ]
+    /// ```
+    ///
+    /// Writes `qd_plus` (length `n`) and `impulse` (length
+    /// `2·strike.len()`, `(x, y)` per point in world axes, in the order of
+    /// `strike`). Points that were in contact before the impact and are not
+    /// listed are *released* (their impulse is zero); whether that release
+    /// is consistent is [`PlanarModel::separation_velocities`]'s question.
+    /// Generic over `D` (the solve is [`solve_dense_in_place`]); a singular
+    /// system (dependent striking points) is an error.
+    pub fn impact<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        q: &[D],
+        qd_minus: &[D],
+        strike: &[PointId],
+        qd_plus: &mut [D],
+        impulse: &mut [D],
+    ) -> Result<(), Error> {
+        self.check_q(q.len())?;
+        let n = q.len();
+        check_len("qd_minus", qd_minus.len(), n)?;
+        check_len("qd_plus", qd_plus.len(), n)?;
+        check_len("impulse", impulse.len(), 2 * strike.len())?;
+        for p in strike {
+            self.point(*p)?;
+        }
+        let s = n + 2 * strike.len();
+        let z = D::zero();
+        with_buffer(s * s + s + 2 * n + n * n, z, |buf| {
+            let (a, rest) = buf.split_at_mut(s * s);
+            let (rhs, rest) = rest.split_at_mut(s);
+            let (jac, mm) = rest.split_at_mut(2 * n);
+            self.mass_matrix(q, mm)?;
+            a.fill(z);
+            rhs.fill(z);
+            for i in 0..n {
+                a[i * s..i * s + n].copy_from_slice(&mm[i * n..(i + 1) * n]);
+                for j in 0..n {
+                    rhs[i] += mm[i * n + j] * qd_minus[j];
+                }
+            }
+            for (k, p) in strike.iter().enumerate() {
+                self.point_jacobian(*p, q, jac)?;
+                for r in 0..2 {
+                    let row = n + 2 * k + r;
+                    for j in 0..n {
+                        a[row * s + j] = jac[r * n + j];
+                        a[j * s + row] = -jac[r * n + j];
+                    }
+                }
+            }
+            solve_dense_in_place(a, rhs, s)?;
+            qd_plus.copy_from_slice(&rhs[..n]);
+            impulse.copy_from_slice(&rhs[n..]);
+            Ok(())
+        })
+    }
+
+    /// Carnot's energy loss of a velocity jump,
+    /// `½ (q̇⁻ − q̇⁺)ᵀ M(q) (q̇⁻ − q̇⁺)` \[J\] (≥ 0). For a perfectly
+    /// inelastic impact ([`PlanarModel::impact`]) it equals the drop of
+    /// kinetic energy `T(q̇⁻) − T(q̇⁺)`, because `C q̇⁺ = 0` makes the
+    /// impulse do no work on `q̇⁺`.
+    pub fn carnot_loss<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        q: &[D],
+        qd_minus: &[D],
+        qd_plus: &[D],
+    ) -> Result<D, Error> {
+        self.check_q(q.len())?;
+        let n = q.len();
+        check_len("qd_minus", qd_minus.len(), n)?;
+        check_len("qd_plus", qd_plus.len(), n)?;
+        with_buffer(n * n, D::zero(), |mm| {
+            self.mass_matrix(q, mm)?;
+            let mut e = D::zero();
+            for i in 0..n {
+                let di = qd_minus[i] - qd_plus[i];
+                for j in 0..n {
+                    e += di * mm[i * n + j] * (qd_minus[j] - qd_plus[j]);
+                }
+            }
+            Ok(e * 0.5)
+        })
+    }
+
+    /// Post-impact separation velocities `n · J_p q̇⁺` \[m/s\] of the points
+    /// `released` along the unit ground normal `normal` (pointing out of the
+    /// ground, into the free half-plane), one per point.
+    ///
+    /// # Release consistency (the convention used here)
+    ///
+    /// A strike is modelled by the *release candidate*: the striking points
+    /// are pinned by [`PlanarModel::impact`] and the points that were in
+    /// contact before are left out of `C`, so their impulse is exactly zero.
+    /// That candidate is consistent when
+    /// 1. every striking point's normal impulse is `≥ 0` (the ground pushes,
+    ///    never pulls), and
+    /// 2. every released point's separation velocity (this function) is
+    ///    `≥ 0` (it leaves the ground instead of penetrating it).
+    ///
+    /// This is the complementarity `Λ_n ≥ 0 ⟂ v_n⁺ ≥ 0` of each point
+    /// (Glocker's impact law for a perfectly inelastic contact) evaluated on
+    /// the candidate where the released points carry no impulse. The other
+    /// candidate (keep both: the old points in `strike` too) is consistent
+    /// when all its normal impulses are `≥ 0`.
+    pub fn separation_velocities<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        q: &[D],
+        qd_plus: &[D],
+        released: &[PointId],
+        normal: [f64; 2],
+        out: &mut [D],
+    ) -> Result<(), Error> {
+        check_vec("normal", normal)?;
+        let len = (normal[0] * normal[0] + normal[1] * normal[1]).sqrt();
+        if (len - 1.0).abs() > 1e-12 {
+            return Err(Error::InvalidParameter {
+                name: "normal",
+                value: len,
+                expected: "a unit vector (|normal| = 1)",
+            });
+        }
+        check_len("out", out.len(), released.len())?;
+        for (o, p) in out.iter_mut().zip(released) {
+            let v = self.point_velocity(*p, q, qd_plus)?;
+            *o = v[0] * normal[0] + v[1] * normal[1];
+        }
+        Ok(())
+    }
+
+    /// The coordinate permutation of a relabeling that exchanges bodies
+    /// (e.g. the leg swap of a biped at heel strike): `perm[i]` is the index
+    /// of the old coordinate that becomes new coordinate `i`, so
+    /// `q_new[i] = q_old[perm[i]]`. In absolute-angle coordinates exchanging
+    /// two bodies exchanges their angle coordinates and leaves every other
+    /// coordinate (including a free base's `x`, `y`) in place; velocities
+    /// map the same way. Each pair must be two distinct bodies with equal
+    /// mass and inertia, and a body may appear in one pair only; the
+    /// geometric symmetry of the two bodies (same points, mirrored trees) is
+    /// the caller's to ensure.
+    pub fn swap_permutation(&self, pairs: &[(BodyId, BodyId)]) -> Result<Vec<usize>, Error> {
+        if self.base.is_none() {
+            return Err(Error::NoBase);
+        }
+        let mut perm: Vec<usize> = (0..self.num_coordinates()).collect();
+        let mut used = vec![false; self.bodies.len()];
+        for &(a, b) in pairs {
+            let (ba, bb) = (self.body(a, "pair.0")?, self.body(b, "pair.1")?);
+            if a == b || used[a.0] || used[b.0] {
+                let index = if a == b || used[a.0] { a.0 } else { b.0 };
+                return Err(Error::InvalidParameter {
+                    name: "pairs (body index)",
+                    value: index as f64,
+                    expected: "two distinct bodies per pair, each body in one pair only",
+                });
+            }
+            if ba.mass != bb.mass || ba.inertia != bb.inertia {
+                return Err(Error::InvalidParameter {
+                    name: "pairs (mass of the second body)",
+                    value: bb.mass,
+                    expected: "bodies of equal mass and inertia",
+                });
+            }
+            used[a.0] = true;
+            used[b.0] = true;
+            perm.swap(ba.coord, bb.coord);
+        }
+        Ok(perm)
     }
 }
 
