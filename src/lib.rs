@@ -6,5 +6,6 @@
 
 pub use autodiff_dyn;
 pub use crutch_model;
+pub use gait_core;
 pub use nlp_ipm;
 pub use ocp_core;

@@ -443,14 +443,21 @@ impl OcpNlp {
                         push_row(1.0 / s, 0.0, 0.0, &mut row);
                     }
                 }
+                let tau_p = discs[pi].tau[p];
                 for c in &ph.path {
+                    let on = c.applies_at(tau_p);
                     for i in 0..c.num_outputs {
                         let s = if c.nominal.is_empty() {
                             1.0
                         } else {
                             c.nominal[i]
                         };
-                        push_row(1.0 / s, c.lower[i], c.upper[i], &mut row);
+                        let (l, u) = if on {
+                            (c.lower[i], c.upper[i])
+                        } else {
+                            (f64::NEG_INFINITY, f64::INFINITY)
+                        };
+                        push_row(1.0 / s, l, u, &mut row);
                     }
                 }
                 if p == 0 {

@@ -259,6 +259,16 @@ pub(crate) struct PathSpec {
     pub lower: Vec<f64>,
     pub upper: Vec<f64>,
     pub nominal: Vec<f64>,
+    /// Closed windows `[a, b]` of normalised time τ where the bounds apply
+    /// (empty: everywhere); elsewhere the rows are free (±∞ bounds).
+    pub windows: Vec<(f64, f64)>,
+}
+
+impl PathSpec {
+    /// True if the bounds apply at normalised time `tau`.
+    pub(crate) fn applies_at(&self, tau: f64) -> bool {
+        self.windows.is_empty() || self.windows.iter().any(|&(a, b)| a <= tau && tau <= b)
+    }
 }
 
 /// Integrands or outputs: named vector function of one point.
@@ -391,7 +401,28 @@ impl Phase {
             lower,
             upper,
             nominal: vec![],
+            windows: vec![],
         });
+        self
+    }
+    /// Like [`Phase::add_path_constraint`], but the bounds apply only at
+    /// the collocation points whose normalised time τ = (t − t0)/T lies in
+    /// one of the closed `windows` `[a, b]` (0 ≤ a ≤ b ≤ 1). At the other
+    /// points the rows stay in the NLP with free bounds (−∞, ∞), so the
+    /// row layout is the same as for an unwindowed constraint. Because τ of
+    /// each point is fixed by the mesh, the selection does not depend on a
+    /// free duration. Typical use: a swing-foot clearance that must not be
+    /// imposed at the phase ends, where an event already pins the foot.
+    pub fn add_path_constraint_in<F: PhaseFunction>(
+        &mut self,
+        name: impl Into<String>,
+        f: F,
+        lower: Vec<f64>,
+        upper: Vec<f64>,
+        windows: Vec<(f64, f64)>,
+    ) -> &mut Self {
+        self.add_path_constraint(name, f, lower, upper);
+        self.path.last_mut().expect("just pushed").windows = windows;
         self
     }
     /// Like [`Phase::add_path_constraint`], with rows divided by `nominal`.
@@ -527,6 +558,16 @@ impl Phase {
             check_len(&loc, &format!("{f} upper"), c.num_outputs, c.upper.len())?;
             for i in 0..c.num_outputs {
                 check_bounds(&loc, &format!("{f} output {i}"), c.lower[i], c.upper[i])?;
+            }
+            for &(a, b) in &c.windows {
+                if !(0.0 <= a && a <= b && b <= 1.0) {
+                    return Err(OcpError::InvalidBounds {
+                        location: loc.clone(),
+                        field: format!("{f} τ window (need 0 <= a <= b <= 1)"),
+                        lower: a,
+                        upper: b,
+                    });
+                }
             }
             if !c.nominal.is_empty() {
                 check_len(

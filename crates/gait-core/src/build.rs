@@ -1,0 +1,544 @@
+//! From a model and a [`GaitStyle`] to an `ocp_core::Problem`.
+//!
+//! Per phase `i` (stance contact `aᵢ`, reduced state `(θ, ω)`, inputs `u`):
+//! dynamics `θ̇ = ω, ω̇ = α(θ, ω, u)` ([`crate::stance::stance_dynamics`]);
+//! path constraints `λ_n ≥ 0` (and the friction cone), clearances in their
+//! τ windows; integrands `∫Σu² dt` (effort) and `∫(B u)·q̇ dt` (actuator
+//! work). Per strike `i` (phase `i` → phase `j = i + 1 mod P`): the angles
+//! continue (`θⱼ(0) = P θᵢ(T)` with the relabel permutation `P` at the
+//! closure, identity otherwise, an `ocp_core::Periodicity`), and one event
+//! with the impulse `Λ` as event variables (`Λ_n ≥ 0`): the impact
+//! residuals, the striking contact on the ground, approaching
+//! (`v_y⁻ ≤ 0`), the released contact separating (`v_y⁺ ≥ 0`), the impulse
+//! friction cone. The cycle advance `Σ xᵢ` of the strike points is bounded
+//! below, or prescribed, and optionally tied to a speed.
+
+use crate::error::{GaitError, Result};
+use crate::model::GaitModel;
+use crate::stance::{full_state, stance_dynamics, strike_residual};
+use crate::style::{GaitStyle, Goal, Normalization, Resolved};
+use num_dual::DualNum;
+use ocp_core::{
+    BoundaryArgs, BoundaryFunction, Endpoint, Event, Mesh, Periodicity, Phase, PhaseFunction,
+    PointArgs, Problem, TimeSpec, Variable,
+};
+use std::sync::Arc;
+
+/// Index of the effort integral `∫Σu² dt` of every phase.
+pub const EFFORT_INTEGRAL: usize = 0;
+/// Index of the actuator-work integral `∫(B u)·q̇ dt` of every phase.
+pub const WORK_INTEGRAL: usize = 1;
+
+fn nan_fill<D: DualNum<Primitive = f64> + Copy>(out: &mut [D]) {
+    for o in out {
+        *o = D::from(f64::NAN);
+    }
+}
+
+struct StanceDyn<M> {
+    model: Arc<M>,
+    c: usize,
+    r: usize,
+}
+impl<M: GaitModel> PhaseFunction for StanceDyn<M> {
+    fn num_outputs(&self) -> usize {
+        2 * self.r
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
+        let (th, om) = a.x.split_at(self.r);
+        match stance_dynamics(self.model.as_ref(), self.c, th, om, a.u) {
+            Ok((al, _)) => {
+                out[..self.r].copy_from_slice(om);
+                out[self.r..].copy_from_slice(&al);
+            }
+            Err(_) => nan_fill(out),
+        }
+    }
+}
+
+/// Contact force rows: `λ_n`, then `μλ_n − λ_t`, `μλ_n + λ_t` with friction.
+struct ContactForce<M> {
+    model: Arc<M>,
+    c: usize,
+    r: usize,
+    mu: Option<f64>,
+}
+impl<M: GaitModel> PhaseFunction for ContactForce<M> {
+    fn num_outputs(&self) -> usize {
+        if self.mu.is_some() { 3 } else { 1 }
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
+        let (th, om) = a.x.split_at(self.r);
+        match stance_dynamics(self.model.as_ref(), self.c, th, om, a.u) {
+            Ok((_, lam)) => {
+                out[0] = lam[1];
+                if let Some(mu) = self.mu {
+                    out[1] = lam[1] * mu - lam[0];
+                    out[2] = lam[1] * mu + lam[0];
+                }
+            }
+            Err(_) => nan_fill(out),
+        }
+    }
+}
+
+/// Height of contact `point` with `stance` pinned.
+struct Height<M> {
+    model: Arc<M>,
+    stance: usize,
+    point: usize,
+    r: usize,
+}
+impl<M: GaitModel> PhaseFunction for Height<M> {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
+        let (th, om) = a.x.split_at(self.r);
+        let m = self.model.as_ref();
+        let res = full_state(m, self.stance, th, om).and_then(|(q, qd)| {
+            let mut jac = vec![D::zero(); 2 * q.len()];
+            m.contact_kinematics(self.point, &q, &qd, &mut jac)
+        });
+        match res {
+            Ok((p, _)) => out[0] = p[1],
+            Err(_) => nan_fill(out),
+        }
+    }
+}
+
+/// `[Σu², (B u)·q̇]`.
+struct EffortAndPower<M> {
+    model: Arc<M>,
+    c: usize,
+    r: usize,
+}
+impl<M: GaitModel> PhaseFunction for EffortAndPower<M> {
+    fn num_outputs(&self) -> usize {
+        2
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
+        let mut e = D::zero();
+        for &u in a.u {
+            e += u * u;
+        }
+        out[0] = e;
+        let (th, om) = a.x.split_at(self.r);
+        let m = self.model.as_ref();
+        let res = full_state(m, self.c, th, om).and_then(|(q, qd)| {
+            let mut f = vec![D::zero(); q.len()];
+            m.add_actuator_forces(&q, a.u, &mut f)?;
+            Ok(f.iter()
+                .zip(&qd)
+                .fold(D::zero(), |s, (fi, vi)| s + *fi * *vi))
+        });
+        match res {
+            Ok(p) => out[1] = p,
+            Err(_) => out[1] = D::from(f64::NAN),
+        }
+    }
+}
+
+/// The strike event between the end of a phase and the start of the next.
+struct StrikeFn<M> {
+    model: Arc<M>,
+    a: usize,
+    b: usize,
+    r: usize,
+    perm: Vec<usize>,
+    mu: Option<f64>,
+}
+impl<M: GaitModel> StrikeFn<M> {
+    fn outputs(&self) -> usize {
+        self.model.num_coordinates() + 3 + if self.mu.is_some() { 2 } else { 0 }
+    }
+}
+impl<M: GaitModel> BoundaryFunction for StrikeFn<M> {
+    fn num_outputs(&self) -> usize {
+        self.outputs()
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, out: &mut [D]) {
+        let (end, start) = (&a.endpoints[0], &a.endpoints[1]);
+        let r = self.r;
+        let (th, om_m) = end.x.split_at(r);
+        // ω⁺ in pre-relabel order: old[perm[k]] = new[k]
+        let mut om_p = vec![D::zero(); r];
+        for (k, &p) in self.perm.iter().enumerate() {
+            om_p[p] = start.x[r + k];
+        }
+        let lam = [a.v[0], a.v[1]];
+        let m = self.model.as_ref();
+        let res = strike_residual(m, self.a, self.b, th, om_m, &om_p, lam).and_then(
+            |(q, qm, qp, res)| {
+                let n = q.len();
+                let mut jac = vec![D::zero(); 2 * n];
+                let (pb, _) = m.contact_kinematics(self.b, &q, &qm, &mut jac)?;
+                let vb = (0..n).fold(D::zero(), |s, j| s + jac[n + j] * qm[j]);
+                m.contact_kinematics(self.a, &q, &qp, &mut jac)?;
+                let va = (0..n).fold(D::zero(), |s, j| s + jac[n + j] * qp[j]);
+                Ok((res, pb[1], vb, va))
+            },
+        );
+        match res {
+            Ok((res, yb, vb, va)) => {
+                let n = res.len();
+                out[..n].copy_from_slice(&res);
+                out[n] = yb;
+                out[n + 1] = vb;
+                out[n + 2] = va;
+                if let Some(mu) = self.mu {
+                    out[n + 3] = lam[1] * mu - lam[0];
+                    out[n + 4] = lam[1] * mu + lam[0];
+                }
+            }
+            Err(_) => nan_fill(out),
+        }
+    }
+}
+
+/// `t0ⱼ − t0ᵢ − Tᵢ`.
+struct TimeLink {
+    i: usize,
+    j: usize,
+}
+impl BoundaryFunction for TimeLink {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, out: &mut [D]) {
+        out[0] = a.t0[self.j] - a.t0[self.i] - a.duration[self.i];
+    }
+}
+
+/// Σ x of the strike points at the phase ends (the cycle advance).
+fn advance<M: GaitModel, D: DualNum<Primitive = f64> + Copy>(
+    model: &M,
+    res: &Resolved,
+    r: usize,
+    a: &BoundaryArgs<'_, D>,
+) -> Result<D> {
+    let mut s = D::zero();
+    for (i, ep) in a.endpoints.iter().enumerate() {
+        let (th, om) = ep.x.split_at(r);
+        let (q, qd) = full_state(model, res.stance[i], th, om)?;
+        let mut jac = vec![D::zero(); 2 * q.len()];
+        let (p, _) = model.contact_kinematics(res.new_contact[i], &q, &qd, &mut jac)?;
+        s += p[0];
+    }
+    Ok(s)
+}
+
+/// Outputs: advance, and with a speed `advance − v ΣT`.
+struct StepFn<M> {
+    model: Arc<M>,
+    res: Resolved,
+    r: usize,
+    speed: Option<f64>,
+}
+impl<M: GaitModel> BoundaryFunction for StepFn<M> {
+    fn num_outputs(&self) -> usize {
+        1 + usize::from(self.speed.is_some())
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, out: &mut [D]) {
+        match advance(self.model.as_ref(), &self.res, self.r, a) {
+            Ok(s) => {
+                out[0] = s;
+                if let Some(v) = self.speed {
+                    let t = a.duration.iter().fold(D::zero(), |acc, d| acc + *d);
+                    out[1] = s - t * v;
+                }
+            }
+            Err(_) => nan_fill(out),
+        }
+    }
+}
+
+struct Objective<M> {
+    model: Arc<M>,
+    res: Resolved,
+    r: usize,
+    goal: Goal,
+}
+impl<M: GaitModel> BoundaryFunction for Objective<M> {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, out: &mut [D]) {
+        out[0] = match self.goal {
+            Goal::Feasibility => D::zero(),
+            Goal::Effort { weight, divide_by } => {
+                let e = a
+                    .integrals
+                    .iter()
+                    .fold(D::zero(), |s, q| s + q[EFFORT_INTEGRAL])
+                    * weight;
+                match divide_by {
+                    Normalization::None => e,
+                    Normalization::Duration => {
+                        e / a.duration.iter().fold(D::zero(), |acc, d| acc + *d)
+                    }
+                    Normalization::Distance => {
+                        match advance(self.model.as_ref(), &self.res, self.r, a) {
+                            Ok(s) => e / s,
+                            Err(_) => D::from(f64::NAN),
+                        }
+                    }
+                }
+            }
+        };
+    }
+}
+
+/// A gait OCP: the model, the style, and the `ocp_core::Problem` built
+/// from them.
+pub struct GaitProblem<M: GaitModel> {
+    pub(crate) model: Arc<M>,
+    pub(crate) style: GaitStyle,
+    pub(crate) resolved: Resolved,
+    pub(crate) problem: Problem,
+    /// Event index of each strike (its variables are the impulse).
+    pub(crate) strike_events: Vec<usize>,
+}
+
+impl<M: GaitModel> GaitProblem<M> {
+    /// Check the style against the model and build the OCP.
+    pub fn new(model: Arc<M>, style: GaitStyle) -> Result<Self> {
+        let res = style.resolve(model.as_ref())?;
+        let n = model.num_coordinates();
+        let r = n - 2;
+        let names = model.coordinate_names();
+        let np = style.phases.len();
+        let mut pb = Problem::new(style.name.clone());
+        let total_upper: f64 = style.phases.iter().map(|p| p.duration.upper).sum();
+        for (i, ps) in style.phases.iter().enumerate() {
+            let mut ph = Phase::new(ps.name.clone(), Mesh::uniform(ps.intervals)?);
+            for name in &names[2..] {
+                ph.add_state(Variable::new(name.clone()).bounds(-ps.angle_bound, ps.angle_bound));
+            }
+            for name in &names[2..] {
+                ph.add_state(
+                    Variable::new(format!("d{name}")).bounds(-ps.rate_bound, ps.rate_bound),
+                );
+            }
+            for name in model.actuator_names() {
+                ph.add_control(Variable::new(name).bounds(-ps.actuator_bound, ps.actuator_bound));
+            }
+            ph.set_duration(TimeSpec::free(ps.duration.lower, ps.duration.upper));
+            if i > 0 {
+                ph.set_initial_time(TimeSpec::free(0.0, total_upper));
+            }
+            let c = res.stance[i];
+            ph.set_dynamics(StanceDyn {
+                model: model.clone(),
+                c,
+                r,
+            });
+            let nf = if ps.friction.is_some() { 3 } else { 1 };
+            ph.add_path_constraint(
+                "contact force",
+                ContactForce {
+                    model: model.clone(),
+                    c,
+                    r,
+                    mu: ps.friction,
+                },
+                vec![0.0; nf],
+                vec![f64::INFINITY; nf],
+            );
+            for &(point, h, ref windows) in &res.clearances[i] {
+                ph.add_path_constraint_in(
+                    format!("clearance {}", model.contact_names()[point]),
+                    Height {
+                        model: model.clone(),
+                        stance: c,
+                        point,
+                        r,
+                    },
+                    vec![h],
+                    vec![f64::INFINITY],
+                    windows.clone(),
+                );
+            }
+            ph.add_integrand(
+                &["effort", "actuator work"],
+                EffortAndPower {
+                    model: model.clone(),
+                    c,
+                    r,
+                },
+            );
+            pb.add_phase(ph);
+        }
+        let mut strike_events = vec![];
+        for i in 0..np {
+            let j = (i + 1) % np;
+            let perm = if j == 0 {
+                res.reduced_perm.clone()
+            } else {
+                (0..r).collect()
+            };
+            let map = Periodicity::permuted(&perm, 0..r)?;
+            pb.add_periodicity(
+                format!("strike {i}: angles"),
+                Endpoint::end(i),
+                Endpoint::start(j),
+                map,
+            )?;
+            if j != 0 {
+                pb.add_event(Event::equality(
+                    format!("strike {i}: time"),
+                    vec![Endpoint::end(i), Endpoint::start(j)],
+                    TimeLink { i, j },
+                ));
+            }
+            let f = StrikeFn {
+                model: model.clone(),
+                a: res.stance[i],
+                b: res.new_contact[i],
+                r,
+                perm,
+                mu: style.strikes[i].friction,
+            };
+            let no = f.outputs();
+            let mut lo = vec![0.0; no];
+            let mut up = vec![0.0; no];
+            lo[n + 1] = f64::NEG_INFINITY; // approaching: v_y⁻ ≤ 0
+            up[n + 2] = f64::INFINITY; // released contact separates: v_y⁺ ≥ 0
+            for v in &mut up[n + 3..] {
+                *v = f64::INFINITY;
+            }
+            let ev = Event::new(
+                format!("strike {i}: impact"),
+                vec![Endpoint::end(i), Endpoint::start(j)],
+                f,
+                lo,
+                up,
+            )
+            .with_variables(vec![
+                Variable::new("impulse t"),
+                Variable::new("impulse n").bounds(0.0, f64::INFINITY),
+            ]);
+            strike_events.push(pb.add_event(ev));
+        }
+        let ends: Vec<Endpoint> = (0..np).map(Endpoint::end).collect();
+        let step = &style.step;
+        let (lo, up) = match step.length {
+            Some(l) => (l, l),
+            None => (step.min_length, f64::INFINITY),
+        };
+        let mut lo = vec![lo];
+        let mut up = vec![up];
+        if step.speed.is_some() {
+            lo.push(0.0);
+            up.push(0.0);
+        }
+        pb.add_event(Event::new(
+            "step",
+            ends.clone(),
+            StepFn {
+                model: model.clone(),
+                res: res.clone(),
+                r,
+                speed: step.speed,
+            },
+            lo,
+            up,
+        ));
+        pb.set_objective(
+            ends,
+            Objective {
+                model: model.clone(),
+                res: res.clone(),
+                r,
+                goal: style.goal,
+            },
+        );
+        pb.validate()?;
+        Ok(GaitProblem {
+            model,
+            style,
+            resolved: res,
+            problem: pb,
+            strike_events,
+        })
+    }
+
+    /// The OCP.
+    pub fn problem(&self) -> &Problem {
+        &self.problem
+    }
+    /// The style.
+    pub fn style(&self) -> &GaitStyle {
+        &self.style
+    }
+    /// The model.
+    pub fn model(&self) -> &Arc<M> {
+        &self.model
+    }
+
+    /// The same gait on `intervals` mesh intervals in every phase.
+    pub fn with_intervals(&self, intervals: usize) -> Result<Self> {
+        let mut style = self.style.clone();
+        for p in &mut style.phases {
+            p.intervals = intervals;
+        }
+        GaitProblem::new(self.model.clone(), style)
+    }
+
+    /// A guess linear in time per phase: angles from `start[i]` to
+    /// `end[i]` (length r each), rates constant `(end − start)/T`, inputs
+    /// zero, durations `durations[i]`.
+    pub fn linear_guess(
+        &self,
+        start: &[Vec<f64>],
+        end: &[Vec<f64>],
+        durations: &[f64],
+    ) -> Result<ocp_core::Guess> {
+        let np = self.style.phases.len();
+        let r = self.model.num_coordinates() - 2;
+        for (field, len) in [
+            ("start", start.len()),
+            ("end", end.len()),
+            ("durations", durations.len()),
+        ] {
+            if len != np {
+                return Err(GaitError::Inconsistent {
+                    field: format!("linear_guess.{field}"),
+                    reason: format!("{len} entries for {np} phases"),
+                });
+            }
+        }
+        let mut phases = vec![];
+        let mut t0 = 0.0;
+        for i in 0..np {
+            if start[i].len() != r || end[i].len() != r {
+                return Err(GaitError::Inconsistent {
+                    field: format!("linear_guess.start[{i}] / end[{i}]"),
+                    reason: format!("expected {r} angles"),
+                });
+            }
+            let t = durations[i];
+            if !(t.is_finite() && t > 0.0) {
+                return Err(crate::error::invalid(
+                    format!("linear_guess.durations[{i}]"),
+                    t,
+                    "> 0",
+                ));
+            }
+            let rates: Vec<f64> = (0..r).map(|k| (end[i][k] - start[i][k]) / t).collect();
+            let a: Vec<f64> = start[i].iter().chain(&rates).copied().collect();
+            let b: Vec<f64> = end[i].iter().chain(&rates).copied().collect();
+            phases.push(ocp_core::PhaseGuess {
+                initial_time: Some(t0),
+                duration: Some(t),
+                states: ocp_core::Trajectory::Linear(a, b),
+                ..Default::default()
+            });
+            t0 += t;
+        }
+        Ok(ocp_core::Guess::Given(ocp_core::ProblemGuess {
+            phases,
+            ..Default::default()
+        }))
+    }
+}

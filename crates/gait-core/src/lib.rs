@@ -1,0 +1,36 @@
+//! # gait-core
+//!
+//! The generic gait layer of gaitopt: everything a planar gait model needs
+//! to become an optimal-control problem, and nothing model-specific.
+//!
+//! * [`GaitModel`] — the model seam: free-base coordinates, `M`, bias
+//!   forces, actuators, named contact points (position, Jacobian, `J̇q̇`),
+//!   energy; generic over the dual number type. [`PlanarGait`] implements it
+//!   on an `autodiff_dyn::planar::PlanarModel`.
+//! * [`stance`] — single support in reduced coordinates (the
+//!   pinned-to-free-base state map), the contact force, the strike as an
+//!   inelastic impact with release of the old stance contact.
+//! * [`GaitStyle`] — a gait as data: phases with their stance contacts,
+//!   clearances and friction, strikes, the relabeling (leg swap) closing the
+//!   cycle, step parameters, the [`Goal`].
+//! * [`GaitProblem`] — builds the `ocp_core::Problem`, solves it, and
+//!   decodes [`GaitMetrics`]: step length and time, speed, impact losses,
+//!   release velocities, contact forces, clearances, work–energy residuals.
+//!
+//! See `docs/new-gait-model.md` for the walk-through with the compass gait.
+
+pub mod build;
+pub mod error;
+pub mod metrics;
+pub mod model;
+pub mod stance;
+pub mod style;
+
+pub use build::{EFFORT_INTEGRAL, GaitProblem, WORK_INTEGRAL};
+pub use error::{GaitError, Result};
+pub use metrics::{GaitMetrics, GaitSolution, PhaseMetrics, StrikeMetrics};
+pub use model::{GaitModel, PlanarGait};
+pub use style::{
+    Clearance, DurationBounds, GaitStyle, Goal, Normalization, PhaseStyle, Relabel, StepParameters,
+    Strike,
+};

@@ -1,0 +1,203 @@
+//! Solve and decode: a [`GaitSolution`] carries the OCP solution and the
+//! gait's [`GaitMetrics`] (step, timing, impacts, energy balance), all
+//! recomputed in f64 from the solution's states with the model's own
+//! mechanics.
+
+use crate::build::{EFFORT_INTEGRAL, GaitProblem, WORK_INTEGRAL};
+use crate::error::Result;
+use crate::model::GaitModel;
+use crate::stance::{full_state, pinned_velocity, stance_dynamics};
+use ocp_core::{Guess, Solution, SolveOptions};
+use serde::{Deserialize, Serialize};
+
+/// One strike of the cycle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StrikeMetrics {
+    /// Step vector: the striking contact in the ending phase's stance frame \[m\].
+    pub step: [f64; 2],
+    /// Impulse on the striking contact `(t, n)` \[N s\].
+    pub impulse: [f64; 2],
+    /// Carnot loss `½ Δq̇ᵀ M Δq̇` \[J\].
+    pub energy_loss: f64,
+    /// Kinetic energy drop `T⁻ − T⁺` \[J\] (equals the loss for an exact impact).
+    pub kinetic_energy_drop: f64,
+    /// Normal velocity of the released contact after the impact \[m/s\] (≥ 0).
+    pub release_velocity: f64,
+    /// Normal velocity of the striking contact before the impact \[m/s\] (≤ 0).
+    pub approach_velocity: f64,
+    /// Post-impact full velocity (pre-relabel order).
+    pub qd_plus: Vec<f64>,
+}
+
+/// One phase.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PhaseMetrics {
+    /// Duration \[s\].
+    pub duration: f64,
+    /// Smallest normal contact force on the solution grid \[N\].
+    pub min_normal_force: f64,
+    /// Smallest clearance height inside the clearance windows \[m\] (∞ if none).
+    pub min_clearance: f64,
+    /// Actuator work `∫(B u)·q̇ dt` \[J\].
+    pub actuator_work: f64,
+    /// Effort `∫Σu² dt` \[N² m² s\].
+    pub effort: f64,
+    /// Mechanical energy `T + V` at the start and end \[J\] (stance frame).
+    pub energy: [f64; 2],
+    /// Work–energy residual `E(T) − E(0) − W` \[J\].
+    pub work_energy_residual: f64,
+}
+
+/// The gait's metrics.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GaitMetrics {
+    /// Cycle advance Σ step x \[m\].
+    pub step_length: f64,
+    /// Cycle time \[s\].
+    pub step_time: f64,
+    /// Average speed \[m/s\].
+    pub speed: f64,
+    /// Per phase.
+    pub phases: Vec<PhaseMetrics>,
+    /// Per strike.
+    pub strikes: Vec<StrikeMetrics>,
+    /// Σ impact losses \[J\].
+    pub impact_losses: f64,
+    /// Cycle energy balance `ΣW − M g·Σ step − Σ loss` \[J\] (0 for a
+    /// periodic gait).
+    pub cycle_energy_residual: f64,
+    /// The residual relative to the largest of its terms.
+    pub cycle_energy_residual_relative: f64,
+}
+
+/// A solved gait.
+#[derive(Clone, Debug)]
+pub struct GaitSolution {
+    /// The OCP solution.
+    pub solution: Solution,
+    /// The metrics.
+    pub metrics: GaitMetrics,
+}
+
+impl<M: GaitModel> GaitProblem<M> {
+    /// Solve the OCP on the style's meshes and decode the result.
+    pub fn solve(&self, guess: &Guess, options: &SolveOptions) -> Result<GaitSolution> {
+        let solution = self.problem.solve(guess, options)?;
+        let metrics = self.metrics(&solution)?;
+        Ok(GaitSolution { solution, metrics })
+    }
+
+    /// The metrics of a solution of this problem.
+    pub fn metrics(&self, sol: &Solution) -> Result<GaitMetrics> {
+        let m = self.model.as_ref();
+        let n = m.num_coordinates();
+        let r = n - 2;
+        let np = self.style.phases.len();
+        let res = &self.resolved;
+        let mut phases = vec![];
+        let mut strikes = vec![];
+        for i in 0..np {
+            let ph = &sol.phases[i];
+            let c = res.stance[i];
+            let mut min_force = f64::INFINITY;
+            let mut min_clear = f64::INFINITY;
+            for (k, x) in ph.states.iter().enumerate() {
+                let u = &ph.controls[k];
+                let (_, lam) = stance_dynamics(m, c, &x[..r], &x[r..], u)?;
+                min_force = min_force.min(lam[1]);
+                let (q, qd) = full_state(m, c, &x[..r], &x[r..])?;
+                let mut jac = vec![0.0; 2 * n];
+                for (point, h, windows) in &res.clearances[i] {
+                    let tau = ph.tau[k];
+                    if windows.iter().any(|&(a, b)| a <= tau && tau <= b) {
+                        let (p, _) = m.contact_kinematics(*point, &q, &qd, &mut jac)?;
+                        min_clear = min_clear.min(p[1] - h);
+                    }
+                }
+            }
+            let energy_at = |x: &[f64]| -> Result<f64> {
+                let (q, qd) = full_state(m, c, &x[..r], &x[r..])?;
+                let (t, v) = m.energy(&q, &qd)?;
+                Ok(t + v)
+            };
+            let e0 = energy_at(&ph.states[0])?;
+            let xe = ph.states.last().expect("a phase has points");
+            let e1 = energy_at(xe)?;
+            let work = ph.integrals[WORK_INTEGRAL];
+            phases.push(PhaseMetrics {
+                duration: ph.duration,
+                min_normal_force: min_force,
+                min_clearance: min_clear,
+                actuator_work: work,
+                effort: ph.integrals[EFFORT_INTEGRAL],
+                energy: [e0, e1],
+                work_energy_residual: e1 - e0 - work,
+            });
+            // strike i → phase j
+            let j = (i + 1) % np;
+            let perm: Vec<usize> = if j == 0 {
+                res.reduced_perm.clone()
+            } else {
+                (0..r).collect()
+            };
+            let xs = &sol.phases[j].states[0];
+            let mut om_p = vec![0.0; r];
+            for (k, &p) in perm.iter().enumerate() {
+                om_p[p] = xs[r + k];
+            }
+            let (q, qm) = full_state(m, c, &xe[..r], &xe[r..])?;
+            let b = res.new_contact[i];
+            let qp = pinned_velocity(m, b, &q, &om_p)?;
+            let mut mm = vec![0.0; n * n];
+            m.mass_matrix(&q, &mut mm)?;
+            let mut loss = 0.0;
+            for a in 0..n {
+                for bb in 0..n {
+                    loss += 0.5 * (qm[a] - qp[a]) * mm[a * n + bb] * (qm[bb] - qp[bb]);
+                }
+            }
+            let (tm, _) = m.energy(&q, &qm)?;
+            let (tp, _) = m.energy(&q, &qp)?;
+            let mut jac = vec![0.0; 2 * n];
+            let (pb, _) = m.contact_kinematics(b, &q, &qm, &mut jac)?;
+            let vb: f64 = (0..n).map(|k| jac[n + k] * qm[k]).sum();
+            m.contact_kinematics(c, &q, &qp, &mut jac)?;
+            let va: f64 = (0..n).map(|k| jac[n + k] * qp[k]).sum();
+            let v = &sol.event_variables[self.strike_events[i]];
+            strikes.push(StrikeMetrics {
+                step: pb,
+                impulse: [v[0], v[1]],
+                energy_loss: loss,
+                kinetic_energy_drop: tm - tp,
+                release_velocity: va,
+                approach_velocity: vb,
+                qd_plus: qp,
+            });
+        }
+        let step_length: f64 = strikes.iter().map(|s| s.step[0]).sum();
+        let step_time: f64 = phases.iter().map(|p| p.duration).sum();
+        let losses: f64 = strikes.iter().map(|s| s.energy_loss).sum();
+        let work: f64 = phases.iter().map(|p| p.actuator_work).sum();
+        let g = m.gravity();
+        let gravity_work: f64 = strikes
+            .iter()
+            .map(|s| -m.total_mass() * (g[0] * s.step[0] + g[1] * s.step[1]))
+            .sum();
+        let residual = work + gravity_work - losses;
+        let scale = work
+            .abs()
+            .max(gravity_work.abs())
+            .max(losses.abs())
+            .max(1e-300);
+        Ok(GaitMetrics {
+            step_length,
+            step_time,
+            speed: step_length / step_time,
+            phases,
+            strikes,
+            impact_losses: losses,
+            cycle_energy_residual: residual,
+            cycle_energy_residual_relative: residual / scale,
+        })
+    }
+}

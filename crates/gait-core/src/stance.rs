@@ -1,0 +1,238 @@
+//! Mechanics of a phase with one pinned contact, in reduced coordinates,
+//! and of the strike that ends it.
+//!
+//! # The pinned-to-free-base state map
+//!
+//! With contact `c` pinned at the origin of the phase's *stance frame*, the
+//! reduced state is `(θ, ω) = (q[2..], q̇[2..])` (length `r = n − 2` each)
+//! and the base translation follows from the pin (its Jacobian w.r.t.
+//! `q[0..2]` is the identity):
+//!
+//! ```text
+//! q[0..2] = −p_c(0, 0, θ),    q̇[0..2] = −J_c,θ(θ) ω,
+//! q̈       = Φ α + b,   Φ = [−J_c,θ; I],   b = [−J̇_c q̇; 0]
+//! ```
+//!
+//! so the reduced equations of motion are `ΦᵀMΦ α = Φᵀ(B u − h − M b)` and
+//! the contact force is `λ = (M q̈ + h − B u)[0..2]` (N, on the model by the
+//! ground; `λ[1]` is the normal force).
+//!
+//! # Strike (release candidate)
+//!
+//! At the end of the phase contact `b` strikes and `c` is released. With
+//! `q̇⁻ = full velocity of (θ, ω⁻)` and `q̇⁺ = Φ_b ω⁺` (contact `b` at rest
+//! after the impact), the perfectly inelastic impact is the `n` equations
+//! `M(q)(q̇⁺ − q̇⁻) − J_bᵀ Λ = 0` in the unknowns `ω⁺` (r) and the impulse
+//! `Λ` (2, N s): exactly `autodiff_dyn::planar::PlanarModel::impact` with
+//! `b` pinned, stated as residuals so an OCP can carry `Λ` as variables.
+//! Consistency (see `PlanarModel::separation_velocities`): `Λ_n ≥ 0` and the
+//! released contact's normal velocity after the impact `≥ 0`.
+
+use crate::error::{Result, invalid};
+use crate::model::GaitModel;
+use autodiff_dyn::planar::solve_dense_in_place;
+use num_dual::DualNum;
+
+/// Full `(q, q̇)` of the reduced state `(θ, ω)` with contact `c` pinned at
+/// the origin (see the module docs).
+pub fn full_state<M: GaitModel, D: DualNum<Primitive = f64> + Copy>(
+    model: &M,
+    c: usize,
+    theta: &[D],
+    omega: &[D],
+) -> Result<(Vec<D>, Vec<D>)> {
+    let n = model.num_coordinates();
+    if theta.len() + 2 != n || omega.len() + 2 != n {
+        return Err(invalid(
+            "reduced state length",
+            theta.len() as f64,
+            &format!("n − 2 = {} angles and rates", n.saturating_sub(2)),
+        ));
+    }
+    let mut q = vec![D::zero(); n];
+    let mut qd = vec![D::zero(); n];
+    q[2..].copy_from_slice(theta);
+    qd[2..].copy_from_slice(omega);
+    let mut jac = vec![D::zero(); 2 * n];
+    let (p, _) = model.contact_kinematics(c, &q, &qd, &mut jac)?;
+    q[0] = -p[0];
+    q[1] = -p[1];
+    for r in 0..2 {
+        let mut v = D::zero();
+        for k in 2..n {
+            v += jac[r * n + k] * qd[k];
+        }
+        qd[r] = -v;
+    }
+    Ok((q, qd))
+}
+
+/// Full velocity `Φ_c(q) ω` with contact `c` at rest, at configuration `q`.
+pub fn pinned_velocity<M: GaitModel, D: DualNum<Primitive = f64> + Copy>(
+    model: &M,
+    c: usize,
+    q: &[D],
+    omega: &[D],
+) -> Result<Vec<D>> {
+    let n = q.len();
+    let mut qd = vec![D::zero(); n];
+    qd[2..].copy_from_slice(omega);
+    let mut jac = vec![D::zero(); 2 * n];
+    model.contact_kinematics(c, q, &qd, &mut jac)?;
+    for r in 0..2 {
+        let mut v = D::zero();
+        for k in 2..n {
+            v += jac[r * n + k] * qd[k];
+        }
+        qd[r] = -v;
+    }
+    Ok(qd)
+}
+
+/// Reduced accelerations `α` (length r) and contact force `λ` \[N\] of the
+/// stance phase on contact `c` with actuator inputs `u`.
+pub fn stance_dynamics<M: GaitModel, D: DualNum<Primitive = f64> + Copy>(
+    model: &M,
+    c: usize,
+    theta: &[D],
+    omega: &[D],
+    u: &[D],
+) -> Result<(Vec<D>, [D; 2])> {
+    let n = model.num_coordinates();
+    let r = n - 2;
+    let (q, qd) = full_state(model, c, theta, omega)?;
+    let mut m = vec![D::zero(); n * n];
+    let mut h = vec![D::zero(); n];
+    let mut f = vec![D::zero(); n];
+    model.mass_matrix(&q, &mut m)?;
+    model.bias_forces(&q, &qd, &mut h)?;
+    model.add_actuator_forces(&q, u, &mut f)?;
+    for (fi, hi) in f.iter_mut().zip(&h) {
+        *fi -= *hi;
+    }
+    let mut jac = vec![D::zero(); 2 * n];
+    let (_, a) = model.contact_kinematics(c, &q, &qd, &mut jac)?;
+    // Φ (n×r) and b (n)
+    let phi = |i: usize, k: usize| -> D {
+        if i < 2 {
+            -jac[i * n + 2 + k]
+        } else if i - 2 == k {
+            D::one()
+        } else {
+            D::zero()
+        }
+    };
+    let b = [-a[0], -a[1]];
+    // g = f − M b
+    let mut g = f.clone();
+    for (i, gi) in g.iter_mut().enumerate() {
+        *gi -= m[i * n] * b[0] + m[i * n + 1] * b[1];
+    }
+    // M Φ (n×r)
+    let mut mphi = vec![D::zero(); n * r];
+    for i in 0..n {
+        for k in 0..r {
+            let mut s = D::zero();
+            for j in 0..n {
+                s += m[i * n + j] * phi(j, k);
+            }
+            mphi[i * r + k] = s;
+        }
+    }
+    let mut mr = vec![D::zero(); r * r];
+    let mut rhs = vec![D::zero(); r];
+    for k in 0..r {
+        for l in 0..r {
+            let mut s = D::zero();
+            for i in 0..n {
+                s += phi(i, k) * mphi[i * r + l];
+            }
+            mr[k * r + l] = s;
+        }
+        rhs[k] = g
+            .iter()
+            .enumerate()
+            .fold(D::zero(), |s, (i, gi)| s + phi(i, k) * *gi);
+    }
+    solve_dense_in_place(&mut mr, &mut rhs, r)?;
+    // λ = (M q̈ − f)[0..2],  q̈ = Φ α + b
+    let mut qdd = vec![D::zero(); n];
+    for (i, v) in qdd.iter_mut().enumerate() {
+        let mut s = if i < 2 { b[i] } else { D::zero() };
+        for (k, al) in rhs.iter().enumerate() {
+            s += phi(i, k) * *al;
+        }
+        *v = s;
+    }
+    let mut lam = [D::zero(); 2];
+    for (i, l) in lam.iter_mut().enumerate() {
+        let mut s = -f[i];
+        for j in 0..n {
+            s += m[i * n + j] * qdd[j];
+        }
+        *l = s;
+    }
+    Ok((rhs, lam))
+}
+
+/// Pre-impact full state, post-impact full velocity and the `n` impact
+/// residuals `M(q̇⁺ − q̇⁻) − J_bᵀΛ` of a strike of contact `b` ending a
+/// stance on contact `a`; `omega_plus` is in the *pre-relabel* coordinate
+/// order. Returns `(q, q̇⁻, q̇⁺, residuals)`.
+#[allow(clippy::type_complexity)]
+pub fn strike_residual<M: GaitModel, D: DualNum<Primitive = f64> + Copy>(
+    model: &M,
+    a: usize,
+    b: usize,
+    theta: &[D],
+    omega_minus: &[D],
+    omega_plus: &[D],
+    impulse: [D; 2],
+) -> Result<(Vec<D>, Vec<D>, Vec<D>, Vec<D>)> {
+    let n = model.num_coordinates();
+    let (q, qm) = full_state(model, a, theta, omega_minus)?;
+    let qp = pinned_velocity(model, b, &q, omega_plus)?;
+    let mut m = vec![D::zero(); n * n];
+    model.mass_matrix(&q, &mut m)?;
+    let mut jac = vec![D::zero(); 2 * n];
+    model.contact_kinematics(b, &q, &qp, &mut jac)?;
+    let mut res = vec![D::zero(); n];
+    for (i, ri) in res.iter_mut().enumerate() {
+        let mut s = -(jac[i] * impulse[0] + jac[n + i] * impulse[1]);
+        for j in 0..n {
+            s += m[i * n + j] * (qp[j] - qm[j]);
+        }
+        *ri = s;
+    }
+    Ok((q, qm, qp, res))
+}
+
+/// The impact of contact `b` solved directly (f64):
+/// `[M −J_bᵀ; J_b 0][q̇⁺; Λ] = [M q̇⁻; 0]`. Returns `(q̇⁺, Λ)`.
+pub fn solve_impact<M: GaitModel>(
+    model: &M,
+    b: usize,
+    q: &[f64],
+    qd_minus: &[f64],
+) -> Result<(Vec<f64>, [f64; 2])> {
+    let n = model.num_coordinates();
+    let s = n + 2;
+    let mut m = vec![0.0; n * n];
+    model.mass_matrix(q, &mut m)?;
+    let mut jac = vec![0.0; 2 * n];
+    model.contact_kinematics(b, q, qd_minus, &mut jac)?;
+    let mut a = vec![0.0; s * s];
+    let mut rhs = vec![0.0; s];
+    for i in 0..n {
+        for j in 0..n {
+            a[i * s + j] = m[i * n + j];
+            rhs[i] += m[i * n + j] * qd_minus[j];
+        }
+        for r in 0..2 {
+            a[i * s + n + r] = -jac[r * n + i];
+            a[(n + r) * s + i] = jac[r * n + i];
+        }
+    }
+    solve_dense_in_place(&mut a, &mut rhs, s)?;
+    Ok((rhs[..n].to_vec(), [rhs[n], rhs[n + 1]]))
+}

@@ -1,0 +1,388 @@
+//! A gait style as data: the phases with their stance contacts, the strikes
+//! between them, the relabeling that closes the cycle, step parameters and
+//! the goal. Everything here is serde, so a style can live in a config file.
+
+use crate::error::{GaitError, Result, invalid};
+use crate::model::GaitModel;
+use serde::{Deserialize, Serialize};
+
+/// A clearance path constraint: contact `contact` stays at height
+/// `≥ min_height` \[m\] above the ground, at the collocation points whose
+/// normalised time τ lies in one of `windows` (closed `[a, b]` ⊂ [0, 1]).
+///
+/// The default window `[1e-9, 1 − 1e-9]` exempts exactly the two phase ends,
+/// where the contact is on the ground by the neighbouring strikes (imposing
+/// `≥ 0` there too would duplicate those equalities and violate LICQ).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Clearance {
+    /// Name of the contact point.
+    pub contact: String,
+    /// Minimum height \[m\].
+    pub min_height: f64,
+    /// τ windows where the bound applies.
+    pub windows: Vec<(f64, f64)>,
+}
+
+impl Default for Clearance {
+    fn default() -> Self {
+        Clearance {
+            contact: String::new(),
+            min_height: 0.0,
+            windows: vec![(1e-9, 1.0 - 1e-9)],
+        }
+    }
+}
+
+/// Free duration bounds of a phase \[s\].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DurationBounds {
+    /// Lower bound \[s\] (> 0).
+    pub lower: f64,
+    /// Upper bound \[s\].
+    pub upper: f64,
+}
+
+/// One phase: single support on `stance`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PhaseStyle {
+    /// Phase name.
+    pub name: String,
+    /// The pinned contact (at the origin of the phase's stance frame).
+    pub stance: String,
+    /// Mesh intervals.
+    pub intervals: usize,
+    /// Duration bounds.
+    pub duration: DurationBounds,
+    /// Friction coefficient μ of the stance contact (`|λ_t| ≤ μ λ_n`);
+    /// `None`: no friction cone, only `λ_n ≥ 0`.
+    pub friction: Option<f64>,
+    /// Clearance constraints of swinging contacts.
+    pub clearances: Vec<Clearance>,
+    /// Bound on every reduced coordinate `|θ| ≤ angle_bound` \[rad\].
+    pub angle_bound: f64,
+    /// Bound on every reduced rate `|ω| ≤ rate_bound` \[rad/s\].
+    pub rate_bound: f64,
+    /// Bounds on every actuator input `|u| ≤ actuator_bound` (N m); 0 fixes
+    /// every input at zero (a passive model).
+    pub actuator_bound: f64,
+}
+
+impl Default for PhaseStyle {
+    fn default() -> Self {
+        PhaseStyle {
+            name: "stance".into(),
+            stance: String::new(),
+            intervals: 40,
+            duration: DurationBounds {
+                lower: 0.05,
+                upper: 5.0,
+            },
+            friction: None,
+            clearances: vec![],
+            angle_bound: std::f64::consts::FRAC_PI_2,
+            rate_bound: 20.0,
+            actuator_bound: 200.0,
+        }
+    }
+}
+
+/// The relabeling applied when the cycle closes (last phase → first): a
+/// permutation of the full coordinates (`q_new[i] = q_old[coordinates[i]]`,
+/// e.g. from `PlanarModel::swap_permutation`) and the contact pairs it
+/// exchanges.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Relabel {
+    /// Full-coordinate permutation (length n; entries 0 and 1 must stay).
+    pub coordinates: Vec<usize>,
+    /// Contact names exchanged by the relabeling.
+    pub contact_pairs: Vec<(String, String)>,
+}
+
+/// The strike that ends a phase: contact `new_contact` hits the ground in a
+/// perfectly inelastic impact and the phase's stance contact is released.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Strike {
+    /// The striking contact (the stance of the next phase, before relabel).
+    pub new_contact: String,
+    /// Friction coefficient on the impulse (`|Λ_t| ≤ μ Λ_n`); `None`: no cone.
+    pub friction: Option<f64>,
+}
+
+/// Step parameters. The step vector of a strike is the striking contact's
+/// position in the stance frame; the step length is the sum of their `x`
+/// over the cycle (the forward advance of one cycle, m).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct StepParameters {
+    /// Prescribed cycle advance \[m\]; `None`: free within `min_length..`.
+    pub length: Option<f64>,
+    /// Smallest admissible advance \[m\] (excludes standing still).
+    pub min_length: f64,
+    /// Prescribed average speed advance / cycle time \[m/s\].
+    pub speed: Option<f64>,
+}
+
+impl Default for StepParameters {
+    fn default() -> Self {
+        StepParameters {
+            length: None,
+            min_length: 0.05,
+            speed: None,
+        }
+    }
+}
+
+/// What the cost is divided by.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Normalization {
+    /// Not divided.
+    #[default]
+    None,
+    /// Divided by the cycle advance (m): cost of transport style.
+    Distance,
+    /// Divided by the cycle time (s): mean rate.
+    Duration,
+}
+
+/// The goal of the OCP.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum Goal {
+    /// A feasibility problem (objective 0), e.g. a passive gait.
+    #[default]
+    Feasibility,
+    /// `weight · Σ_phases ∫ Σ uᵢ² dt`, optionally normalised.
+    Effort {
+        /// Weight (> 0).
+        weight: f64,
+        /// Division by advance or cycle time.
+        divide_by: Normalization,
+    },
+}
+
+/// A gait style: phases in order, `strikes[i]` ends `phases[i]`, the last
+/// strike closes the cycle through `relabel`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct GaitStyle {
+    /// Name.
+    pub name: String,
+    /// The phases.
+    pub phases: Vec<PhaseStyle>,
+    /// One strike per phase.
+    pub strikes: Vec<Strike>,
+    /// Relabeling at the cycle closure.
+    pub relabel: Relabel,
+    /// Step parameters.
+    pub step: StepParameters,
+    /// The goal.
+    pub goal: Goal,
+}
+
+/// A clearance with its contact resolved: (contact, min height, τ windows).
+pub(crate) type ResolvedClearance = (usize, f64, Vec<(f64, f64)>);
+
+/// A style with its names resolved against a model.
+#[derive(Clone, Debug)]
+pub(crate) struct Resolved {
+    pub stance: Vec<usize>,
+    pub new_contact: Vec<usize>,
+    /// Permutation of the reduced coordinates at the closure.
+    pub reduced_perm: Vec<usize>,
+    pub clearances: Vec<Vec<ResolvedClearance>>,
+}
+
+fn check_pos(field: String, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "finite and > 0"))
+    }
+}
+
+impl GaitStyle {
+    /// Check the style against `model`: names, counts, bounds,
+    /// permutation. Every error names the field.
+    pub(crate) fn resolve<M: GaitModel>(&self, model: &M) -> Result<Resolved> {
+        let n = model.num_coordinates();
+        if n < 3 {
+            return Err(invalid(
+                "model.num_coordinates",
+                n as f64,
+                ">= 3 (x, y and one angle)",
+            ));
+        }
+        if self.phases.is_empty() {
+            return Err(GaitError::Inconsistent {
+                field: "phases".into(),
+                reason: "a style needs at least one phase".into(),
+            });
+        }
+        if self.strikes.len() != self.phases.len() {
+            return Err(GaitError::Inconsistent {
+                field: "strikes".into(),
+                reason: format!(
+                    "{} strikes for {} phases (one strike ends each phase)",
+                    self.strikes.len(),
+                    self.phases.len()
+                ),
+            });
+        }
+        let contact = |field: String, name: &str| -> Result<usize> {
+            model
+                .contact_index(name)
+                .map_err(|_| GaitError::UnknownName {
+                    field,
+                    name: name.into(),
+                    reason: format!("the model's contacts are {:?}", model.contact_names()),
+                })
+        };
+        let mut stance = vec![];
+        let mut clearances = vec![];
+        for (i, p) in self.phases.iter().enumerate() {
+            let f = |s: &str| format!("phases[{i}].{s}");
+            stance.push(contact(f("stance"), &p.stance)?);
+            if p.intervals == 0 {
+                return Err(invalid(f("intervals"), 0.0, ">= 1"));
+            }
+            check_pos(f("duration.lower"), p.duration.lower)?;
+            if p.duration.upper.is_nan() || p.duration.upper < p.duration.lower {
+                return Err(invalid(
+                    f("duration.upper"),
+                    p.duration.upper,
+                    ">= duration.lower",
+                ));
+            }
+            if let Some(mu) = p.friction {
+                check_pos(f("friction"), mu)?;
+            }
+            check_pos(f("angle_bound"), p.angle_bound)?;
+            check_pos(f("rate_bound"), p.rate_bound)?;
+            if !(p.actuator_bound.is_finite() && p.actuator_bound >= 0.0) {
+                return Err(invalid(
+                    f("actuator_bound"),
+                    p.actuator_bound,
+                    "finite and >= 0",
+                ));
+            }
+            let mut cl = vec![];
+            for (k, c) in p.clearances.iter().enumerate() {
+                let ci = contact(f(&format!("clearances[{k}].contact")), &c.contact)?;
+                if !c.min_height.is_finite() {
+                    return Err(invalid(
+                        f(&format!("clearances[{k}].min_height")),
+                        c.min_height,
+                        "finite",
+                    ));
+                }
+                for &(a, b) in &c.windows {
+                    if !(0.0 <= a && a <= b && b <= 1.0) {
+                        return Err(invalid(
+                            f(&format!("clearances[{k}].windows")),
+                            if (0.0..=1.0).contains(&a) { b } else { a },
+                            "windows [a, b] with 0 <= a <= b <= 1",
+                        ));
+                    }
+                }
+                cl.push((ci, c.min_height, c.windows.clone()));
+            }
+            clearances.push(cl);
+        }
+        let mut new_contact = vec![];
+        for (i, s) in self.strikes.iter().enumerate() {
+            let c = contact(format!("strikes[{i}].new_contact"), &s.new_contact)?;
+            if c == stance[i] {
+                return Err(GaitError::Inconsistent {
+                    field: format!("strikes[{i}].new_contact"),
+                    reason: format!(
+                        "'{}' is already the stance contact of phases[{i}]",
+                        s.new_contact
+                    ),
+                });
+            }
+            if let Some(mu) = s.friction {
+                check_pos(format!("strikes[{i}].friction"), mu)?;
+            }
+            new_contact.push(c);
+        }
+        // relabel
+        let perm = if self.relabel.coordinates.is_empty() {
+            (0..n).collect::<Vec<_>>()
+        } else {
+            self.relabel.coordinates.clone()
+        };
+        let mut seen = vec![false; n];
+        if perm.len() != n {
+            return Err(invalid(
+                "relabel.coordinates.len()",
+                perm.len() as f64,
+                &format!("n = {n}"),
+            ));
+        }
+        for (i, &p) in perm.iter().enumerate() {
+            if p >= n || seen[p] {
+                return Err(invalid(
+                    format!("relabel.coordinates[{i}]"),
+                    p as f64,
+                    "a permutation of 0..n",
+                ));
+            }
+            seen[p] = true;
+        }
+        if perm[0] != 0 || perm[1] != 1 {
+            return Err(GaitError::Inconsistent {
+                field: "relabel.coordinates".into(),
+                reason: "entries 0 and 1 (the base translation) must map to themselves".into(),
+            });
+        }
+        let reduced_perm: Vec<usize> = perm[2..].iter().map(|&p| p - 2).collect();
+        let mut cmap: Vec<usize> = (0..model.contact_names().len()).collect();
+        for (k, (a, b)) in self.relabel.contact_pairs.iter().enumerate() {
+            let ia = contact(format!("relabel.contact_pairs[{k}].0"), a)?;
+            let ib = contact(format!("relabel.contact_pairs[{k}].1"), b)?;
+            cmap.swap(ia, ib);
+        }
+        // the striking contact becomes the next phase's stance
+        let np = self.phases.len();
+        for i in 0..np {
+            let j = (i + 1) % np;
+            let expected = if j == 0 {
+                cmap[new_contact[i]]
+            } else {
+                new_contact[i]
+            };
+            if expected != stance[j] {
+                return Err(GaitError::Inconsistent {
+                    field: format!("phases[{j}].stance"),
+                    reason: format!(
+                        "strikes[{i}] lands on '{}', which is '{}' after the relabeling, but phases[{j}] stands on '{}'",
+                        self.strikes[i].new_contact,
+                        model.contact_names()[expected],
+                        self.phases[j].stance
+                    ),
+                });
+            }
+        }
+        if let Some(l) = self.step.length {
+            check_pos("step.length".into(), l)?;
+        }
+        if !(self.step.min_length.is_finite()) {
+            return Err(invalid("step.min_length", self.step.min_length, "finite"));
+        }
+        if let Some(v) = self.step.speed {
+            check_pos("step.speed".into(), v)?;
+        }
+        if let Goal::Effort { weight, .. } = self.goal {
+            check_pos("goal.weight".into(), weight)?;
+        }
+        Ok(Resolved {
+            stance,
+            new_contact,
+            reduced_perm,
+            clearances,
+        })
+    }
+}
