@@ -63,8 +63,9 @@ pub struct GaitMetrics {
     pub strikes: Vec<StrikeMetrics>,
     /// Σ impact losses \[J\].
     pub impact_losses: f64,
-    /// Cycle energy balance `ΣW − M g·Σ step − Σ loss` \[J\] (0 for a
-    /// periodic gait).
+    /// Cycle energy balance `ΣW + M g·Σ step − Σ loss` \[J\]: actuator
+    /// work plus the work of gravity on the stride shift minus the impact
+    /// losses (0 for a periodic gait).
     pub cycle_energy_residual: f64,
     /// The residual relative to the largest of its terms.
     pub cycle_energy_residual_relative: f64,
@@ -181,7 +182,7 @@ impl<M: GaitModel> GaitProblem<M> {
         let g = m.gravity();
         let gravity_work: f64 = strikes
             .iter()
-            .map(|s| -m.total_mass() * (g[0] * s.step[0] + g[1] * s.step[1]))
+            .map(|s| m.total_mass() * (g[0] * s.step[0] + g[1] * s.step[1]))
             .sum();
         let residual = work + gravity_work - losses;
         let scale = work

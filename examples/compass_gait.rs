@@ -1,0 +1,243 @@
+//! The compass-gait walker of Goswami, Thuilot & Espiau (1998) on gait-core.
+//!
+//! `cargo run --release --example compass_gait -- [--passive] [--slope-deg G]
+//! [--step-length L] [--speed V] [--nodes N]
+//! [--transcription trapezoidal|hermite-simpson] [--json]`
+//!
+//! Two rigid legs (l = 1 m, point mass m = 5 kg at a = 0.5 m from the foot),
+//! hip point mass m_H = 10 kg, g = 9.81 m/s², point feet; optional hip
+//! torque u (on the swing leg by the stance leg, N m). One single-support
+//! phase of free duration on foot 1, heel strike of foot 2 as a perfectly
+//! inelastic impact with release of foot 1, leg swap, periodicity.
+//! Coordinates `q = (x, y, θ1, θ2)`: absolute leg angles from the upward
+//! vertical, CCW positive; a slope γ tilts gravity to
+//! `g (sin γ, −cos γ)`, so "downhill" is +x and the ground stays `y = 0`.
+//!
+//! * `--passive` (default slope 3°, step length 0.6 m for the first stage,
+//!   see [`solve`]): u ≡ 0, a feasibility problem whose solution is a
+//!   period-one passive gait.
+//! * otherwise: level ground, minimise `∫u² dt / step length` with the step
+//!   length prescribed (default 0.5 m).
+//!
+//! **Scuffing.** With equal rigid legs the swing foot is exactly at ground
+//! height when the legs pass each other at mid-stance, so `height ≥ 0` there
+//! is degenerate (it forces a simultaneous zero crossing of both angles).
+//! We follow the passive-walking literature (Garcia et al. 1998; Goswami et
+//! al. 1998; Kuo 2002), which ignores mid-stance scuffing as if the leg could
+//! retract a little, and keep the clearance where it matters physically:
+//! right after toe-off and before heel strike, `τ ∈ (0, 0.1] ∪ [0.9, 1)`
+//! (the ends themselves are on the ground by the strike event). This
+//! excludes a swing foot that comes up through the ground to strike. Wider
+//! windows are worse, not safer: with `τ ≤ 0.2` the optimum slides the foot
+//! along the ground up to the window edge and J jumps by 3 % between 40 and
+//! 80 intervals.
+//!
+//! **Powered optimum.** The problem is non-convex. With free step time the
+//! least-effort gait found from the default guess is slow (≈ 1.16 s) and
+//! swings the leg up to the `|θ| ≤ π/2` state bound; prescribing a speed
+//! (e.g. `--speed 0.6`) gives an optimum inside the bounds.
+
+use gaitopt::autodiff_dyn::planar::PlanarModel;
+use gaitopt::gait_core::*;
+use gaitopt::ocp_core::{Guess, SolveOptions, TranscriptionKind};
+use std::sync::Arc;
+
+/// Goswami et al. (1998) parameters on slope `slope` \[rad\].
+pub fn compass_model(slope: f64) -> Result<PlanarGait> {
+    let (l, a, m, m_hip, g) = (1.0, 0.5, 5.0, 10.0, 9.81);
+    let mut pm = PlanarModel::new();
+    pm.set_gravity([g * slope.sin(), -g * slope.cos()])?;
+    let leg1 = pm.add_base_body(m, 0.0)?;
+    let leg2 = pm.add_body_jointed(leg1, [0.0, l - a], [0.0, l - a], m, 0.0)?;
+    pm.add_point_mass(leg1, [0.0, l - a], m_hip)?;
+    let (foot1, foot2) = (
+        pm.add_point(leg1, [0.0, -a])?,
+        pm.add_point(leg2, [0.0, -a])?,
+    );
+    PlanarGait::new(pm)?
+        .with_coordinate_names(&["x", "y", "theta1", "theta2"])?
+        .with_contact("foot 1", foot1)?
+        .with_contact("foot 2", foot2)?
+        .with_joint_actuator("hip", leg1, leg2)
+}
+
+/// The gait style: passive (u ≡ 0, feasibility) or powered (effort per
+/// step length, prescribed step length and optional speed).
+pub fn compass_style(
+    passive: bool,
+    step_length: f64,
+    speed: Option<f64>,
+    nodes: usize,
+) -> GaitStyle {
+    let clearance = Clearance {
+        contact: "foot 2".into(),
+        windows: vec![(1e-9, 0.1), (0.9, 1.0 - 1e-9)],
+        ..Default::default()
+    };
+    GaitStyle {
+        name: if passive {
+            "compass gait, passive"
+        } else {
+            "compass gait, powered"
+        }
+        .into(),
+        phases: vec![PhaseStyle {
+            stance: "foot 1".into(),
+            intervals: nodes,
+            duration: DurationBounds {
+                lower: 0.1,
+                upper: 3.0,
+            },
+            actuator_bound: if passive { 0.0 } else { 100.0 },
+            clearances: if passive { vec![] } else { vec![clearance] },
+            ..Default::default()
+        }],
+        strikes: vec![Strike {
+            new_contact: "foot 2".into(),
+            friction: None,
+        }],
+        relabel: Relabel {
+            coordinates: vec![0, 1, 3, 2], // PlanarModel::swap_permutation(&[(leg1, leg2)])
+            contact_pairs: vec![("foot 1".into(), "foot 2".into())],
+        },
+        step: StepParameters {
+            length: (!passive).then_some(step_length),
+            min_length: 0.1,
+            speed,
+        },
+        goal: if passive {
+            Goal::Feasibility
+        } else {
+            Goal::Effort {
+                weight: 1.0,
+                divide_by: Normalization::Distance,
+            }
+        },
+    }
+}
+
+/// Build and solve from a symmetric scissor guess (half-angle asin(L/2),
+/// 0.7 s). A passive gait is found in two stages: the least-effort powered
+/// gait `min ∫u² dt` on the same slope with step length `step_length`
+/// (well-posed from a rough guess), then the feasibility problem u ≡ 0
+/// warm-started from it. At 3° the slope has two period-one passive gaits,
+/// a long-period stable one and a short-period unstable one; the stage-1
+/// step length picks the basin (0.6 m → stable, 0.5 m → unstable; both
+/// are checked against the independent Poincaré solution in the tests).
+pub fn solve(
+    slope: f64,
+    passive: bool,
+    step_length: f64,
+    speed: Option<f64>,
+    nodes: usize,
+    transcription: TranscriptionKind,
+) -> Result<(GaitProblem<PlanarGait>, GaitSolution)> {
+    let model = Arc::new(compass_model(slope)?);
+    let h = (0.5 * step_length).asin();
+    let opts = options(transcription);
+    let mut style = compass_style(false, step_length, speed, nodes);
+    if passive {
+        style.phases[0].clearances.clear();
+        style.goal = Goal::Effort {
+            weight: 1.0,
+            divide_by: Normalization::None,
+        };
+    }
+    let gp = GaitProblem::new(model.clone(), style)?;
+    let guess: Guess = gp.linear_guess(&[vec![h, -h]], &[vec![-h, h]], &[0.7])?;
+    let sol = gp.solve(&guess, &opts)?;
+    if !passive {
+        return Ok((gp, sol));
+    }
+    let gp = GaitProblem::new(model, compass_style(true, step_length, speed, nodes))?;
+    let sol = gp.solve(&Guess::Solution(Box::new(sol.solution)), &opts)?;
+    Ok((gp, sol))
+}
+
+/// Solver options of the example: IPOPT defaults with tol 1e-10.
+pub fn options(transcription: TranscriptionKind) -> SolveOptions {
+    let mut opts = SolveOptions {
+        transcription,
+        ..Default::default()
+    };
+    opts.nlp.tol = 1e-10;
+    opts.nlp.max_iter = 500;
+    opts
+}
+
+#[allow(dead_code)]
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (mut passive, mut slope_deg, mut length, mut speed, mut nodes, mut json) =
+        (false, None, None, None, 40, false);
+    let mut tr = TranscriptionKind::HermiteSimpson;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut val = |name: &str| -> f64 {
+            it.next().and_then(|v| v.parse().ok()).unwrap_or_else(|| {
+                eprintln!("{name} needs a number");
+                std::process::exit(2)
+            })
+        };
+        match a.as_str() {
+            "--passive" => passive = true,
+            "--slope-deg" => slope_deg = Some(val("--slope-deg")),
+            "--step-length" => length = Some(val("--step-length")),
+            "--speed" => speed = Some(val("--speed")),
+            "--nodes" => nodes = val("--nodes") as usize,
+            "--json" => json = true,
+            "--transcription" => {
+                tr = it
+                    .next()
+                    .and_then(|v| TranscriptionKind::parse(v))
+                    .unwrap_or_else(|| {
+                        eprintln!("--transcription: trapezoidal or hermite-simpson");
+                        std::process::exit(2)
+                    })
+            }
+            other => {
+                eprintln!("unknown argument {other}");
+                std::process::exit(2)
+            }
+        }
+    }
+    let slope = slope_deg
+        .unwrap_or(if passive { 3.0 } else { 0.0 })
+        .to_radians();
+    let length = length.unwrap_or(if passive { 0.6 } else { 0.5 });
+    match solve(slope, passive, length, speed, nodes, tr) {
+        Ok((_, s)) => {
+            let m = &s.metrics;
+            let j = format!(
+                "{{\"model\":\"compass_gait\",\"status\":\"{:?}\",\"objective\":{},\"step_time_s\":{},\"step_length_m\":{},\"iterations\":{},\"nodes\":{},\"transcription\":\"{}\",\"solve_seconds\":{}}}",
+                s.solution.status,
+                s.solution.objective,
+                m.step_time,
+                m.step_length,
+                s.solution.iterations,
+                nodes,
+                tr.name(),
+                s.solution.solve_seconds
+            );
+            if json {
+                println!("{j}");
+            } else {
+                println!("{j}");
+                let x0 = &s.solution.phases[0].states[0];
+                println!("post-strike state (θ1, θ2, θ̇1, θ̇2) = {x0:?}");
+                println!(
+                    "speed {:.6} m/s, impact loss {:.6} J, impulse {:?} N s, release velocity {:.4} m/s",
+                    m.speed, m.impact_losses, m.strikes[0].impulse, m.strikes[0].release_velocity
+                );
+                println!(
+                    "work–energy residual: phase {:.3e} J, cycle {:.3e} (relative)",
+                    m.phases[0].work_energy_residual, m.cycle_energy_residual_relative
+                );
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    }
+}
