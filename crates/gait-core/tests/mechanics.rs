@@ -1,0 +1,212 @@
+//! gait-core's reduced single-support mechanics and strike against
+//! `planar`'s full-coordinate forward dynamics and impact map, their
+//! derivatives against finite differences, and the typed errors of a style.
+
+use autodiff_dyn::planar::PlanarModel;
+use gait_core::stance::{full_state, stance_dynamics, strike_residual};
+use gait_core::*;
+use num_dual::Dual64;
+use std::sync::Arc;
+
+/// A compass walker with unequal legs and inertias (so nothing cancels by
+/// symmetry), hip torque, feet "a" and "b".
+fn walker() -> PlanarGait {
+    let mut pm = PlanarModel::new();
+    pm.set_gravity([0.5, -9.7]).unwrap();
+    let l1 = pm.add_base_body(4.0, 0.3).unwrap();
+    let l2 = pm
+        .add_body_jointed(l1, [0.02, 0.45], [0.0, 0.55], 6.0, 0.2)
+        .unwrap();
+    pm.add_point_mass(l1, [0.02, 0.45], 9.0).unwrap();
+    let fa = pm.add_point(l1, [0.0, -0.5]).unwrap();
+    let fb = pm.add_point(l2, [0.01, -0.45]).unwrap();
+    PlanarGait::new(pm)
+        .unwrap()
+        .with_contact("a", fa)
+        .unwrap()
+        .with_contact("b", fb)
+        .unwrap()
+        .with_joint_actuator("hip", l1, l2)
+        .unwrap()
+}
+
+#[test]
+fn reduced_dynamics_equal_pinned_forward_dynamics() {
+    let w = walker();
+    let (th, om, u) = ([0.3f64, -0.4], [-1.2f64, 0.7], [2.5f64]);
+    let (al, lam) = stance_dynamics(&w, 0, &th, &om, &u).unwrap();
+    let (q, qd) = full_state(&w, 0, &th, &om).unwrap();
+    // the pinned foot is at the origin and at rest
+    let pa = w
+        .planar()
+        .point_position(w.contact_point(0).unwrap(), &q)
+        .unwrap();
+    let va = w
+        .planar()
+        .point_velocity(w.contact_point(0).unwrap(), &q, &qd)
+        .unwrap();
+    assert!(pa.iter().chain(&va).all(|v| v.abs() < 1e-12));
+    let mut f = [0.0; 4];
+    w.add_actuator_forces(&q, &u, &mut f).unwrap();
+    let (mut qdd, mut l) = ([0.0f64; 4], [0.0f64; 2]);
+    w.planar()
+        .forward_dynamics(
+            &q,
+            &qd,
+            &f,
+            &[w.contact_point(0).unwrap()],
+            &mut qdd,
+            &mut l,
+        )
+        .unwrap();
+    for k in 0..2 {
+        assert!(
+            (al[k] - qdd[2 + k]).abs() < 1e-10,
+            "α[{k}] {} vs {}",
+            al[k],
+            qdd[2 + k]
+        );
+        assert!(
+            (lam[k] - l[k]).abs() < 1e-9,
+            "λ[{k}] {} vs {}",
+            lam[k],
+            l[k]
+        );
+    }
+}
+
+#[test]
+fn reduced_dynamics_derivatives_match_finite_differences() {
+    let w = walker();
+    let x = [0.3, -0.4, -1.2, 0.7, 2.5];
+    let eval = |x: &[f64; 5]| {
+        let (a, l) = stance_dynamics(&w, 0, &x[..2], &x[2..4], &x[4..]).unwrap();
+        [a[0], a[1], l[0], l[1]]
+    };
+    for k in 0..5 {
+        let mut xd = x.map(Dual64::from_re);
+        xd[k].eps = 1.0;
+        let (a, l) = stance_dynamics(&w, 0, &xd[..2], &xd[2..4], &xd[4..]).unwrap();
+        let ad = [a[0].eps, a[1].eps, l[0].eps, l[1].eps];
+        let h = 1e-6;
+        let (mut p, mut m) = (x, x);
+        p[k] += h;
+        m[k] -= h;
+        let (fp, fm) = (eval(&p), eval(&m));
+        for i in 0..4 {
+            let fd = (fp[i] - fm[i]) / (2.0 * h);
+            assert!(
+                (fd - ad[i]).abs() < 1e-5 * (1.0 + fd.abs()),
+                "d{i}/dx{k}: {} vs {fd}",
+                ad[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn strike_residual_vanishes_at_the_planar_impact_solution() {
+    let w = walker();
+    let (th, om) = ([-0.3f64, 0.35], [-1.4f64, 0.9]);
+    let (q, qm) = full_state(&w, 0, &th, &om).unwrap();
+    let (mut qp, mut imp) = ([0.0f64; 4], [0.0f64; 2]);
+    w.planar()
+        .impact(&q, &qm, &[w.contact_point(1).unwrap()], &mut qp, &mut imp)
+        .unwrap();
+    let (_, _, qp2, res) = strike_residual(&w, 0, 1, &th, &om, &qp[2..], [imp[0], imp[1]]).unwrap();
+    assert!(res.iter().all(|r| r.abs() < 1e-10), "{res:?}");
+    assert!(qp2.iter().zip(&qp).all(|(a, b)| (a - b).abs() < 1e-12));
+    // a wrong impulse leaves a residual
+    let (.., res) = strike_residual(&w, 0, 1, &th, &om, &qp[2..], [imp[0], imp[1] + 1.0]).unwrap();
+    assert!(res.iter().any(|r| r.abs() > 0.1));
+}
+
+fn style() -> GaitStyle {
+    GaitStyle {
+        name: "test".into(),
+        phases: vec![PhaseStyle {
+            stance: "a".into(),
+            intervals: 10,
+            ..Default::default()
+        }],
+        strikes: vec![Strike {
+            new_contact: "b".into(),
+            friction: Some(0.8),
+        }],
+        relabel: Relabel {
+            coordinates: vec![0, 1, 3, 2],
+            contact_pairs: vec![("a".into(), "b".into())],
+        },
+        ..Default::default()
+    }
+}
+
+fn error_of(s: GaitStyle) -> String {
+    match GaitProblem::new(Arc::new(walker()), s) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn style_errors_name_the_field_and_value() {
+    assert!(GaitProblem::new(Arc::new(walker()), style()).is_ok());
+    let mut s = style();
+    s.phases[0].stance = "c".into();
+    let e = error_of(s);
+    assert!(e.contains("phases[0].stance") && e.contains("'c'"), "{e}");
+    let mut s = style();
+    s.phases[0].duration.lower = -1.0;
+    let e = error_of(s);
+    assert!(
+        e.contains("phases[0].duration.lower") && e.contains("-1"),
+        "{e}"
+    );
+    let mut s = style();
+    s.relabel.coordinates = vec![0, 1, 2, 2];
+    let e = error_of(s);
+    assert!(e.contains("relabel.coordinates[3]"), "{e}");
+    let mut s = style();
+    s.relabel.contact_pairs.clear();
+    let e = error_of(s);
+    assert!(
+        e.contains("phases[0].stance") && e.contains("relabeling"),
+        "{e}"
+    );
+    let mut s = style();
+    s.phases[0].clearances = vec![Clearance {
+        contact: "b".into(),
+        windows: vec![(0.5, 1.5)],
+        ..Default::default()
+    }];
+    let e = error_of(s);
+    assert!(
+        e.contains("clearances[0].windows") && e.contains("1.5"),
+        "{e}"
+    );
+    let mut s = style();
+    s.strikes.push(Strike::default());
+    assert!(error_of(s).contains("strikes"));
+    let mut s = style();
+    s.goal = Goal::Effort {
+        weight: 0.0,
+        divide_by: Normalization::Distance,
+    };
+    assert!(error_of(s).contains("goal.weight"));
+}
+
+#[test]
+fn pinned_base_is_rejected_and_styles_round_trip_through_serde() {
+    let mut pm = PlanarModel::new();
+    pm.add_pinned_base_body(1.0, 0.1, [0.0, 0.0], [0.0, -0.5])
+        .unwrap();
+    let e = PlanarGait::new(pm).unwrap_err().to_string();
+    assert!(e.contains("model.base"), "{e}");
+    let s = style();
+    let json = serde_json::to_string(&s).unwrap();
+    let back: GaitStyle = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, s);
+    // defaults fill missing fields
+    let p: PhaseStyle = serde_json::from_str(r#"{"stance": "a"}"#).unwrap();
+    assert_eq!(p.intervals, PhaseStyle::default().intervals);
+}
