@@ -2,7 +2,8 @@
 //!
 //! `cargo run --release --example compass_gait -- [--passive] [--slope-deg G]
 //! [--step-length L] [--speed V] [--nodes N]
-//! [--transcription trapezoidal|hermite-simpson] [--json]`
+//! [--transcription trapezoidal|hermite-simpson] [--json] [--print-level P]`
+//! (the command line and JSON line of `gait_core::cli`)
 //!
 //! Two rigid legs (l = 1 m, point mass m = 5 kg at a = 0.5 m from the foot),
 //! hip point mass m_H = 10 kg, g = 9.81 m/s², point feet; optional hip
@@ -130,11 +131,11 @@ pub fn solve(
     step_length: f64,
     speed: Option<f64>,
     nodes: usize,
-    transcription: TranscriptionKind,
+    opts: &SolveOptions,
 ) -> Result<(GaitProblem<PlanarGait>, GaitSolution)> {
     let model = Arc::new(compass_model(slope)?);
     let h = (0.5 * step_length).asin();
-    let opts = options(transcription);
+    let speed = if passive { None } else { speed }; // a passive gait's speed is not free
     let mut style = compass_style(false, step_length, speed, nodes);
     if passive {
         style.phases[0].clearances.clear();
@@ -145,12 +146,12 @@ pub fn solve(
     }
     let gp = GaitProblem::new(model.clone(), style)?;
     let guess: Guess = gp.linear_guess(&[vec![h, -h]], &[vec![-h, h]], &[0.7])?;
-    let sol = gp.solve(&guess, &opts)?;
+    let sol = gp.solve(&guess, opts)?;
     if !passive {
         return Ok((gp, sol));
     }
     let gp = GaitProblem::new(model, compass_style(true, step_length, speed, nodes))?;
-    let sol = gp.solve(&Guess::Solution(Box::new(sol.solution)), &opts)?;
+    let sol = gp.solve(&Guess::Solution(Box::new(sol.solution)), opts)?;
     Ok((gp, sol))
 }
 
@@ -167,77 +168,24 @@ pub fn options(transcription: TranscriptionKind) -> SolveOptions {
 
 #[allow(dead_code)]
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let (mut passive, mut slope_deg, mut length, mut speed, mut nodes, mut json) =
-        (false, None, None, None, 40, false);
-    let mut tr = TranscriptionKind::HermiteSimpson;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut val = |name: &str| -> f64 {
-            it.next().and_then(|v| v.parse().ok()).unwrap_or_else(|| {
-                eprintln!("{name} needs a number");
-                std::process::exit(2)
-            })
-        };
-        match a.as_str() {
-            "--passive" => passive = true,
-            "--slope-deg" => slope_deg = Some(val("--slope-deg")),
-            "--step-length" => length = Some(val("--step-length")),
-            "--speed" => speed = Some(val("--speed")),
-            "--nodes" => nodes = val("--nodes") as usize,
-            "--json" => json = true,
-            "--transcription" => {
-                tr = it
-                    .next()
-                    .and_then(|v| TranscriptionKind::parse(v))
-                    .unwrap_or_else(|| {
-                        eprintln!("--transcription: trapezoidal or hermite-simpson");
-                        std::process::exit(2)
-                    })
-            }
-            other => {
-                eprintln!("unknown argument {other}");
-                std::process::exit(2)
-            }
-        }
-    }
-    let slope = slope_deg
-        .unwrap_or(if passive { 3.0 } else { 0.0 })
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let a = cli::parse_args(&argv, 40, &["passive"], &["slope-deg"]).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2)
+    });
+    let passive = a.switch("passive");
+    let slope = a
+        .value("slope-deg", if passive { 3.0 } else { 0.0 })
         .to_radians();
-    let length = length.unwrap_or(if passive { 0.6 } else { 0.5 });
-    match solve(slope, passive, length, speed, nodes, tr) {
-        Ok((_, s)) => {
-            let m = &s.metrics;
-            let j = format!(
-                "{{\"model\":\"compass_gait\",\"status\":\"{:?}\",\"objective\":{},\"step_time_s\":{},\"step_length_m\":{},\"iterations\":{},\"nodes\":{},\"transcription\":\"{}\",\"solve_seconds\":{}}}",
-                s.solution.status,
-                s.solution.objective,
-                m.step_time,
-                m.step_length,
-                s.solution.iterations,
-                nodes,
-                tr.name(),
-                s.solution.solve_seconds
-            );
-            if json {
-                println!("{j}");
-            } else {
-                println!("{j}");
-                let x0 = &s.solution.phases[0].states[0];
-                println!("post-strike state (θ1, θ2, θ̇1, θ̇2) = {x0:?}");
-                println!(
-                    "speed {:.6} m/s, impact loss {:.6} J, impulse {:?} N s, release velocity {:.4} m/s",
-                    m.speed, m.impact_losses, m.strikes[0].impulse, m.strikes[0].release_velocity
-                );
-                println!(
-                    "work–energy residual: phase {:.3e} J, cycle {:.3e} (relative)",
-                    m.phases[0].work_energy_residual, m.cycle_energy_residual_relative
-                );
-            }
-        }
+    let length = a.step_length.unwrap_or(if passive { 0.6 } else { 0.5 });
+    let mut opts = options(a.transcription);
+    opts.nlp.print_level = a.print_level;
+    match solve(slope, passive, length, a.speed, a.nodes, &opts) {
+        Ok((_, s)) if a.json => println!("{}", cli::json_line("compass_gait", &s, &a)),
+        Ok((_, s)) => print!("{}", cli::summary(&s)),
         Err(e) => {
             eprintln!("error: {e}");
-            std::process::exit(1);
+            std::process::exit(1)
         }
     }
 }

@@ -293,13 +293,13 @@ fn passive_gait_equals_the_independent_poincare_fixed_point() {
     }
     let mut stable_seen = false;
     for guess_length in [0.6, 0.5] {
-        let (_, s) = compass_gait::solve(
+        let (gp, s) = compass_gait::solve(
             slope,
             true,
             guess_length,
             None,
             80,
-            TranscriptionKind::HermiteSimpson,
+            &compass_gait::options(TranscriptionKind::HermiteSimpson),
         )
         .unwrap();
         assert!(s.solution.status.is_success(), "{:?}", s.solution.status);
@@ -345,6 +345,11 @@ fn passive_gait_equals_the_independent_poincare_fixed_point() {
             );
             stable_seen = true;
         }
+        // forward re-simulation (RK4, 10 steps per interval) reproduces the end state
+        let ck = gp.checks(&s.solution, 10).unwrap();
+        println!("checks: {ck:?}");
+        assert!(ck.resimulation_error[0] < 1e-6, "{ck:?}");
+        assert!(ck.min_normal_force[0] > 0.0);
         // the passive gait's energy balance: gravity work = impact loss
         assert!(
             m.cycle_energy_residual_relative.abs() < 1e-6,
@@ -364,7 +369,8 @@ fn powered_gait_converges_under_mesh_refinement() {
     let mut j = vec![];
     let mut t = vec![];
     let hs = TranscriptionKind::HermiteSimpson;
-    let (gp, mut s) = compass_gait::solve(0.0, false, 0.5, None, 20, hs).unwrap();
+    let (gp, mut s) =
+        compass_gait::solve(0.0, false, 0.5, None, 20, &compass_gait::options(hs)).unwrap();
     for n in [20, 40, 80] {
         if n > 20 {
             // mesh continuation: each mesh warm-started from the coarser one
@@ -405,6 +411,16 @@ fn powered_gait_converges_under_mesh_refinement() {
             "{}",
             m.cycle_energy_residual_relative
         );
+        let ck = gp
+            .with_intervals(n)
+            .unwrap()
+            .checks(&s.solution, 10)
+            .unwrap();
+        println!("  checks: {ck:?}");
+        assert!(ck.min_normal_force[0] > 0.0);
+        if n == 80 {
+            assert!(ck.resimulation_error[0] < 1e-4, "{ck:?}");
+        }
         j.push(s.solution.objective);
         t.push(m.step_time);
     }
@@ -422,7 +438,7 @@ fn powered_gait_with_prescribed_speed_trapezoidal() {
         0.5,
         Some(0.5),
         40,
-        TranscriptionKind::Trapezoidal,
+        &compass_gait::options(TranscriptionKind::Trapezoidal),
     )
     .unwrap();
     assert!(s.solution.status.is_success());

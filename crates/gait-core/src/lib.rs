@@ -17,9 +17,15 @@
 //!   decodes [`GaitMetrics`]: step length and time, speed, impact losses,
 //!   release velocities, contact forces, clearances, work–energy residuals.
 //!
+//! * [`GaitChecks`] — re-simulation of the inputs and a fine resampling of
+//!   contact forces and clearances ([`GaitProblem::checks`]).
+//! * [`cli`] — the shared command line and JSON line of gait examples.
+//!
 //! See `docs/new-gait-model.md` for the walk-through with the compass gait.
 
 pub mod build;
+pub mod checks;
+pub mod cli;
 pub mod error;
 pub mod metrics;
 pub mod model;
@@ -27,6 +33,7 @@ pub mod stance;
 pub mod style;
 
 pub use build::{EFFORT_INTEGRAL, GaitProblem, WORK_INTEGRAL};
+pub use checks::GaitChecks;
 pub use error::{GaitError, Result};
 pub use metrics::{GaitMetrics, GaitSolution, PhaseMetrics, StrikeMetrics};
 pub use model::{GaitModel, PlanarGait};
