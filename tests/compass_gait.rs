@@ -466,3 +466,25 @@ fn gait_core_mechanics_equal_the_hand_written_equations() {
     assert!((qp[2] - hand[3]).abs() < 1e-10 && (qp[3] - hand[2]).abs() < 1e-10);
     assert!(imp[1] > 0.0);
 }
+
+/// The passive gait's step time and post-strike stance rate converge:
+/// their change from 40 to 80 intervals is smaller than from 20 to 40
+/// (Hermite–Simpson).
+#[test]
+fn passive_gait_converges_under_mesh_refinement() {
+    let opts = compass_gait::options(TranscriptionKind::HermiteSimpson);
+    let mut t = vec![];
+    let mut w = vec![];
+    for n in [20, 40, 80] {
+        let (_, s) = compass_gait::solve(3f64.to_radians(), true, 0.6, None, n, &opts).unwrap();
+        assert!(s.solution.status.is_success());
+        println!(
+            "passive, {n} intervals: step time {:.12} s, post-strike θ̇1 {:.12} rad/s",
+            s.metrics.step_time, s.solution.phases[0].states[0][2]
+        );
+        t.push(s.metrics.step_time);
+        w.push(s.solution.phases[0].states[0][2]);
+    }
+    assert!((t[2] - t[1]).abs() < (t[1] - t[0]).abs(), "{t:?}");
+    assert!((w[2] - w[1]).abs() < (w[1] - w[0]).abs(), "{w:?}");
+}
