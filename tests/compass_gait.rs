@@ -345,6 +345,22 @@ fn passive_gait_equals_the_independent_poincare_fixed_point() {
             );
             stable_seen = true;
         }
+        // gait-core's Floquet analysis of the OCP solution: the independent
+        // multipliers plus one ≈ 0 (its return map acts on the full state)
+        let fl = gp.floquet(&s.solution, &Default::default()).unwrap();
+        println!("gait-core Floquet: {fl:?}");
+        let mut indep = eigenvalues(&f.jac);
+        indep.sort_by(|x, y| y.0.hypot(y.1).total_cmp(&x.0.hypot(x.1)));
+        assert!(fl.fixed_point_residual < 1e-6, "{fl:?}");
+        for (a, b) in fl.multipliers.iter().zip(&indep) {
+            assert!(
+                (a.0 - b.0).abs() < 1e-4 && (a.1.abs() - b.1.abs()).abs() < 1e-4,
+                "{a:?} vs {b:?}"
+            );
+        }
+        let last = fl.multipliers[3];
+        assert!(last.0.hypot(last.1) < 1e-4, "{last:?}");
+        assert!((fl.spectral_radius - rho).abs() < 1e-4);
         // forward re-simulation (RK4, 10 steps per interval) reproduces the end state
         let ck = gp.checks(&s.solution, 10).unwrap();
         println!("checks: {ck:?}");

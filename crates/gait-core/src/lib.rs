@@ -19,6 +19,8 @@
 //!
 //! * [`GaitChecks`] — re-simulation of the inputs and a fine resampling of
 //!   contact forces and clearances ([`GaitProblem::checks`]).
+//! * [`stability`] — the cycle's return map by simulation and its Floquet
+//!   multipliers ([`GaitProblem::floquet`]).
 //! * [`cli`] — the shared command line and JSON line of gait examples.
 //!
 //! See `docs/new-gait-model.md` for the walk-through with the compass gait.
@@ -29,6 +31,7 @@ pub mod cli;
 pub mod error;
 pub mod metrics;
 pub mod model;
+pub mod stability;
 pub mod stance;
 pub mod style;
 
@@ -37,6 +40,7 @@ pub use checks::GaitChecks;
 pub use error::{GaitError, Result};
 pub use metrics::{GaitMetrics, GaitSolution, PhaseMetrics, StrikeMetrics};
 pub use model::{GaitModel, PlanarGait};
+pub use stability::{FloquetReport, ReturnMapOptions};
 pub use style::{
     Clearance, DurationBounds, GaitStyle, Goal, Normalization, PhaseStyle, Relabel, StepParameters,
     Strike,
