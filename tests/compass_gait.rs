@@ -373,6 +373,13 @@ fn passive_gait_equals_the_independent_poincare_fixed_point() {
             m.cycle_energy_residual_relative
         );
         assert!(m.strikes[0].impulse[1] > 0.0 && m.strikes[0].release_velocity > 0.0);
+        // the keep-both candidate would pull on the trailing foot: the
+        // strike is a direct transition to single support
+        println!(
+            "keep-both normal impulses {:?}",
+            m.strikes[0].keep_both_normal_impulses
+        );
+        assert!(!m.strikes[0].keep_both_consistent);
         assert!((m.strikes[0].energy_loss - m.strikes[0].kinetic_energy_drop).abs() < 1e-9);
     }
     assert!(stable_seen);

@@ -6,7 +6,7 @@
 use crate::build::{EFFORT_INTEGRAL, GaitProblem, WORK_INTEGRAL};
 use crate::error::Result;
 use crate::model::GaitModel;
-use crate::stance::{full_state, pinned_velocity, stance_dynamics};
+use crate::stance::{full_state, pinned_velocity, solve_impact_set, stance_dynamics};
 use ocp_core::{Guess, Solution, SolveOptions};
 use serde::{Deserialize, Serialize};
 
@@ -27,6 +27,13 @@ pub struct StrikeMetrics {
     pub approach_velocity: f64,
     /// Post-impact full velocity (pre-relabel order).
     pub qd_plus: Vec<f64>,
+    /// The other candidate, keep both contacts: normal impulses on the new
+    /// and the old contact \[N s\] (a negative one makes it inconsistent).
+    pub keep_both_normal_impulses: [f64; 2],
+    /// Keep-both consistent: both normal impulses ≥ 0. A strike whose
+    /// release candidate is consistent and whose keep-both candidate is not
+    /// is a direct transition to single support.
+    pub keep_both_consistent: bool,
 }
 
 /// One phase.
@@ -165,6 +172,7 @@ impl<M: GaitModel> GaitProblem<M> {
             m.contact_kinematics(c, &q, &qp, &mut jac)?;
             let va: f64 = (0..n).map(|k| jac[n + k] * qp[k]).sum();
             let v = &sol.event_variables[self.strike_events[i]];
+            let (_, kb) = solve_impact_set(m, &[b, c], &q, &qm)?;
             strikes.push(StrikeMetrics {
                 step: pb,
                 impulse: [v[0], v[1]],
@@ -173,6 +181,8 @@ impl<M: GaitModel> GaitProblem<M> {
                 release_velocity: va,
                 approach_velocity: vb,
                 qd_plus: qp,
+                keep_both_normal_impulses: [kb[1], kb[3]],
+                keep_both_consistent: kb[1] >= 0.0 && kb[3] >= 0.0,
             });
         }
         let step_length: f64 = strikes.iter().map(|s| s.step[0]).sum();

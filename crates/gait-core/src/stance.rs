@@ -215,12 +215,24 @@ pub fn solve_impact<M: GaitModel>(
     q: &[f64],
     qd_minus: &[f64],
 ) -> Result<(Vec<f64>, [f64; 2])> {
+    let (qp, l) = solve_impact_set(model, &[b], q, qd_minus)?;
+    Ok((qp, [l[0], l[1]]))
+}
+
+/// The impact with every contact of `set` pinned afterwards (f64), e.g.
+/// the keep-both candidate `[new, old]` of a strike. Returns `(q̇⁺, Λ)`
+/// with `(t, n)` per contact in the order of `set`.
+pub fn solve_impact_set<M: GaitModel>(
+    model: &M,
+    set: &[usize],
+    q: &[f64],
+    qd_minus: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = model.num_coordinates();
-    let s = n + 2;
+    let nc = 2 * set.len();
+    let s = n + nc;
     let mut m = vec![0.0; n * n];
     model.mass_matrix(q, &mut m)?;
-    let mut jac = vec![0.0; 2 * n];
-    model.contact_kinematics(b, q, qd_minus, &mut jac)?;
     let mut a = vec![0.0; s * s];
     let mut rhs = vec![0.0; s];
     for i in 0..n {
@@ -228,11 +240,17 @@ pub fn solve_impact<M: GaitModel>(
             a[i * s + j] = m[i * n + j];
             rhs[i] += m[i * n + j] * qd_minus[j];
         }
+    }
+    let mut jac = vec![0.0; 2 * n];
+    for (k, &c) in set.iter().enumerate() {
+        model.contact_kinematics(c, q, qd_minus, &mut jac)?;
         for r in 0..2 {
-            a[i * s + n + r] = -jac[r * n + i];
-            a[(n + r) * s + i] = jac[r * n + i];
+            for i in 0..n {
+                a[i * s + n + 2 * k + r] = -jac[r * n + i];
+                a[(n + 2 * k + r) * s + i] = jac[r * n + i];
+            }
         }
     }
     solve_dense_in_place(&mut a, &mut rhs, s)?;
-    Ok((rhs[..n].to_vec(), [rhs[n], rhs[n + 1]]))
+    Ok((rhs[..n].to_vec(), rhs[n..].to_vec()))
 }
