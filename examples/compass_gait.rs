@@ -40,7 +40,7 @@
 
 use gaitopt::autodiff_dyn::planar::PlanarModel;
 use gaitopt::gait_core::*;
-use gaitopt::ocp_core::{Guess, SolveOptions, TranscriptionKind};
+use gaitopt::ocp_core::{SolveOptions, TranscriptionKind};
 use std::sync::Arc;
 
 /// Goswami et al. (1998) parameters on slope `slope` \[rad\].
@@ -133,26 +133,21 @@ pub fn solve(
     nodes: usize,
     opts: &SolveOptions,
 ) -> Result<(GaitProblem<PlanarGait>, GaitSolution)> {
-    let model = Arc::new(compass_model(slope)?);
     let h = (0.5 * step_length).asin();
     let speed = if passive { None } else { speed }; // a passive gait's speed is not free
-    let mut style = compass_style(false, step_length, speed, nodes);
+    let mut stages = vec![compass_style(false, step_length, speed, nodes)];
     if passive {
-        style.phases[0].clearances.clear();
-        style.goal = Goal::Effort {
+        stages[0].phases[0].clearances.clear();
+        stages[0].goal = Goal::Effort {
             weight: 1.0,
             divide_by: Normalization::None,
         };
+        stages.push(compass_style(true, step_length, speed, nodes));
     }
-    let gp = GaitProblem::new(model.clone(), style)?;
-    let guess: Guess = gp.linear_guess(&[vec![h, -h]], &[vec![-h, h]], &[0.7])?;
-    let sol = gp.solve(&guess, opts)?;
-    if !passive {
-        return Ok((gp, sol));
-    }
-    let gp = GaitProblem::new(model, compass_style(true, step_length, speed, nodes))?;
-    let sol = gp.solve(&Guess::Solution(Box::new(sol.solution)), opts)?;
-    Ok((gp, sol))
+    let guess =
+        |gp: &GaitProblem<PlanarGait>| gp.linear_guess(&[vec![h, -h]], &[vec![-h, h]], &[0.7]);
+    let staged = solve_stages(Arc::new(compass_model(slope)?), stages, guess, opts)?;
+    Ok((staged.problem, staged.solution))
 }
 
 /// Solver options of the example: IPOPT defaults with tol 1e-10.

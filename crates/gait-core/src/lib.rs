@@ -21,6 +21,8 @@
 //!   contact forces and clearances ([`GaitProblem::checks`]).
 //! * [`stability`] — the cycle's return map by simulation and its Floquet
 //!   multipliers ([`GaitProblem::floquet`]).
+//! * [`solve_stages`] — staged solves as data: a sequence of styles, each
+//!   warm-started from the previous solution.
 //! * [`cli`] — the shared command line and JSON line of gait examples.
 //!
 //! See `docs/new-gait-model.md` for the walk-through with the compass gait.
@@ -32,6 +34,7 @@ pub mod error;
 pub mod metrics;
 pub mod model;
 pub mod stability;
+pub mod stages;
 pub mod stance;
 pub mod style;
 
@@ -41,6 +44,7 @@ pub use error::{GaitError, Result};
 pub use metrics::{GaitMetrics, GaitSolution, PhaseMetrics, StrikeMetrics};
 pub use model::{GaitModel, PlanarGait};
 pub use stability::{FloquetReport, ReturnMapOptions};
+pub use stages::{StageReport, Staged, solve_stages};
 pub use style::{
     Clearance, DurationBounds, GaitStyle, Goal, Normalization, PhaseStyle, Relabel, StepParameters,
     Strike,

@@ -210,3 +210,17 @@ fn pinned_base_is_rejected_and_styles_round_trip_through_serde() {
     let p: PhaseStyle = serde_json::from_str(r#"{"stance": "a"}"#).unwrap();
     assert_eq!(p.intervals, PhaseStyle::default().intervals);
 }
+
+#[test]
+fn staged_solve_needs_a_stage() {
+    let r = solve_stages(
+        Arc::new(walker()),
+        vec![],
+        |_| Ok(ocp_core::Guess::Auto),
+        &ocp_core::SolveOptions::default(),
+    );
+    match r {
+        Err(e) => assert!(e.to_string().contains("stages"), "{e}"),
+        Ok(_) => panic!("an empty stage list must be an error"),
+    }
+}
