@@ -2,7 +2,8 @@
 //!
 //! `cargo run --release --example compass_gait -- [--passive] [--slope-deg G]
 //! [--step-length L] [--speed V] [--nodes N]
-//! [--transcription trapezoidal|hermite-simpson] [--json] [--print-level P]`
+//! [--transcription trapezoidal|hermite-simpson] [--json] [--print-level P]
+//! [--out DIR]`
 //! (the command line and JSON line of `gait_core::cli`)
 //!
 //! Two rigid legs (l = 1 m, point mass m = 5 kg at a = 0.5 m from the foot),
@@ -55,7 +56,10 @@ pub fn compass_model(slope: f64) -> Result<PlanarGait> {
         pm.add_point(leg1, [0.0, -a])?,
         pm.add_point(leg2, [0.0, -a])?,
     );
+    let hip = pm.add_point(leg1, [0.0, l - a])?;
     PlanarGait::new(pm)?
+        .with_segment(hip, foot1)?
+        .with_segment(hip, foot2)?
         .with_coordinate_names(&["x", "y", "theta1", "theta2"])?
         .with_contact("foot 1", foot1)?
         .with_contact("foot 2", foot2)?
@@ -175,12 +179,19 @@ fn main() {
     let length = a.step_length.unwrap_or(if passive { 0.6 } else { 0.5 });
     let mut opts = options(a.transcription);
     opts.nlp.print_level = a.print_level;
-    match solve(slope, passive, length, a.speed, a.nodes, &opts) {
-        Ok((_, s)) if a.json => println!("{}", cli::json_line("compass_gait", &s, &a)),
-        Ok((_, s)) => print!("{}", cli::summary(&s)),
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(1)
+    let run = || -> Result<()> {
+        let (gp, s) = solve(slope, passive, length, a.speed, a.nodes, &opts)?;
+        if let Some(dir) = &a.out {
+            gp.write_outputs(&s, dir)?;
         }
+        match a.json {
+            true => println!("{}", cli::json_line("compass_gait", &s, &a)),
+            false => print!("{}", cli::summary(&s)),
+        }
+        Ok(())
+    };
+    if let Err(e) = run() {
+        eprintln!("error: {e}");
+        std::process::exit(1)
     }
 }

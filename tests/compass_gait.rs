@@ -452,10 +452,11 @@ fn powered_gait_converges_under_mesh_refinement() {
     assert!((j[2] - j[1]).abs() < 1e-3 * j[2], "J {j:?}");
 }
 
-/// The same with trapezoidal collocation and a prescribed speed.
+/// The same with trapezoidal collocation and a prescribed speed; the
+/// output files are written and readable.
 #[test]
 fn powered_gait_with_prescribed_speed_trapezoidal() {
-    let (_, s) = compass_gait::solve(
+    let (gp, s) = compass_gait::solve(
         0.0,
         false,
         0.5,
@@ -467,6 +468,22 @@ fn powered_gait_with_prescribed_speed_trapezoidal() {
     assert!(s.solution.status.is_success());
     assert!((s.metrics.speed - 0.5).abs() < 1e-8, "{}", s.metrics.speed);
     assert!((s.metrics.step_time - 1.0).abs() < 1e-8);
+    let dir = std::env::temp_dir().join(format!("compass_gait_out_{}", std::process::id()));
+    let files = gp.write_outputs(&s, &dir).unwrap();
+    assert_eq!(files.len(), 4, "{files:?}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["metrics"]["step_length"].as_f64(),
+        Some(s.metrics.step_length)
+    );
+    let svg = std::fs::read_to_string(dir.join("stick_figures.svg")).unwrap();
+    assert_eq!(
+        svg.matches("<line").count(),
+        1 + 2 * 8,
+        "ground + 2 legs × 8 frames"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// gait-core's stance dynamics and strike (built from `planar`) equal the

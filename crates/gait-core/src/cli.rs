@@ -1,6 +1,6 @@
 //! The command line shared by gait examples:
 //! `[--nodes N] [--transcription trapezoidal|hermite-simpson]
-//! [--step-length L] [--speed V] [--json] [--print-level P]` plus the
+//! [--step-length L] [--speed V] [--json] [--print-level P] [--out DIR]` plus the
 //! model's own switches and numeric options, and the one-line JSON record
 //! `{"model","status","objective","step_time_s","step_length_m",
 //! "iterations","nodes","transcription","solve_seconds"}`.
@@ -24,6 +24,8 @@ pub struct GaitArgs {
     pub json: bool,
     /// nlp-ipm print level.
     pub print_level: u8,
+    /// `--out DIR`: write the output files there.
+    pub out: Option<std::path::PathBuf>,
     /// The model's switches that were given (`--passive` → "passive").
     pub switches: Vec<String>,
     /// The model's numeric options that were given (`--slope-deg 3` →
@@ -58,6 +60,7 @@ pub fn parse_args(
         speed: None,
         json: false,
         print_level: 0,
+        out: None,
         switches: vec![],
         values: BTreeMap::new(),
     };
@@ -88,6 +91,7 @@ pub fn parse_args(
             "--step-length" => a.step_length = Some(number(s, it.next())?),
             "--speed" => a.speed = Some(number(s, it.next())?),
             "--json" => a.json = true,
+            "--out" => a.out = Some(it.next().ok_or("--out needs a directory")?.into()),
             "--print-level" => {
                 let v = it.next().ok_or("--print-level needs a value")?;
                 a.print_level = v

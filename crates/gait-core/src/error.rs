@@ -34,6 +34,14 @@ pub enum GaitError {
     /// The model's mechanics failed (singular mass matrix, bad lengths).
     #[error("model: {0}")]
     Model(#[from] autodiff_dyn::Error),
+    /// Writing an output file failed.
+    #[error("writing `{path}`: {reason}")]
+    Output {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        reason: String,
+    },
     /// The OCP layer rejected the problem or failed.
     #[error("ocp: {0}")]
     Ocp(#[from] ocp_core::OcpError),

@@ -23,6 +23,8 @@
 //!   multipliers ([`GaitProblem::floquet`]).
 //! * [`solve_stages`] — staged solves as data: a sequence of styles, each
 //!   warm-started from the previous solution.
+//! * [`output`] — `summary.json`, the solution (JSON, CSV) and stick figures
+//!   (SVG) of a solved gait ([`GaitProblem::write_outputs`]).
 //! * [`cli`] — the shared command line and JSON line of gait examples.
 //!
 //! See `docs/new-gait-model.md` for the walk-through with the compass gait.
@@ -33,6 +35,7 @@ pub mod cli;
 pub mod error;
 pub mod metrics;
 pub mod model;
+pub mod output;
 pub mod stability;
 pub mod stages;
 pub mod stance;

@@ -60,6 +60,12 @@ pub trait GaitModel: Send + Sync + 'static {
     fn total_mass(&self) -> f64;
     /// Gravity vector \[m/s²\].
     fn gravity(&self) -> [f64; 2];
+    /// Line segments `[from, to]` \[m\] of a stick figure at configuration
+    /// `q`, for pictures (default: none).
+    fn figure(&self, q: &[f64]) -> Result<Vec<[[f64; 2]; 2]>> {
+        let _ = q;
+        Ok(vec![])
+    }
     /// Index of the contact named `name`.
     fn contact_index(&self, name: &str) -> Result<usize> {
         let names = self.contact_names();
@@ -91,6 +97,7 @@ pub struct PlanarGait {
     coordinate_names: Vec<String>,
     contacts: Vec<(String, PointId)>,
     actuators: Vec<JointActuator>,
+    segments: Vec<(PointId, PointId)>,
 }
 
 impl PlanarGait {
@@ -121,6 +128,7 @@ impl PlanarGait {
             coordinate_names,
             contacts: vec![],
             actuators: vec![],
+            segments: vec![],
         })
     }
     /// Name the coordinates (length `n`).
@@ -160,6 +168,14 @@ impl PlanarGait {
             parent,
             child,
         });
+        Ok(self)
+    }
+    /// Draw the segment between two points of the planar model in stick
+    /// figures ([`GaitModel::figure`]).
+    pub fn with_segment(mut self, from: PointId, to: PointId) -> Result<Self> {
+        self.model.point_body(from)?;
+        self.model.point_body(to)?;
+        self.segments.push((from, to));
         Ok(self)
     }
     /// The planar tree.
@@ -241,6 +257,17 @@ impl GaitModel for PlanarGait {
     }
     fn total_mass(&self) -> f64 {
         self.model.total_mass()
+    }
+    fn figure(&self, q: &[f64]) -> Result<Vec<[[f64; 2]; 2]>> {
+        self.segments
+            .iter()
+            .map(|&(a, b)| {
+                Ok([
+                    self.model.point_position(a, q)?,
+                    self.model.point_position(b, q)?,
+                ])
+            })
+            .collect()
     }
     fn gravity(&self) -> [f64; 2] {
         self.model.gravity()
