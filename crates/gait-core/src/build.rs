@@ -258,6 +258,7 @@ struct Objective<M> {
     res: Resolved,
     r: usize,
     goal: Goal,
+    prescribed_advance: Option<f64>,
 }
 impl<M: GaitModel> BoundaryFunction for Objective<M> {
     fn num_outputs(&self) -> usize {
@@ -277,12 +278,16 @@ impl<M: GaitModel> BoundaryFunction for Objective<M> {
                     Normalization::Duration => {
                         e / a.duration.iter().fold(D::zero(), |acc, d| acc + *d)
                     }
-                    Normalization::Distance => {
-                        match advance(self.model.as_ref(), &self.res, self.r, a) {
+                    // a prescribed advance is a constant at every feasible
+                    // point; dividing by it keeps iterates with a small or
+                    // negative advance from flipping the objective
+                    Normalization::Distance => match self.prescribed_advance {
+                        Some(l) => e / l,
+                        None => match advance(self.model.as_ref(), &self.res, self.r, a) {
                             Ok(s) => e / s,
                             Err(_) => D::from(f64::NAN),
-                        }
-                    }
+                        },
+                    },
                 }
             }
         };
@@ -451,6 +456,7 @@ impl<M: GaitModel> GaitProblem<M> {
                 res: res.clone(),
                 r,
                 goal: style.goal,
+                prescribed_advance: style.step.length,
             },
         );
         pb.validate()?;

@@ -224,3 +224,34 @@ fn staged_solve_needs_a_stage() {
         Ok(_) => panic!("an empty stage list must be an error"),
     }
 }
+
+#[test]
+fn strike_residual_derivatives_match_finite_differences() {
+    let w = walker();
+    // inputs: θ (2), ω⁻ (2), ω⁺ (2), Λ (2)
+    let x = [-0.3, 0.35, -1.4, 0.9, -0.6, -1.1, -3.0, 12.0];
+    let eval = |x: &[f64; 8]| {
+        strike_residual(&w, 0, 1, &x[..2], &x[2..4], &x[4..6], [x[6], x[7]])
+            .unwrap()
+            .3
+    };
+    for k in 0..8 {
+        let mut xd = x.map(Dual64::from_re);
+        xd[k].eps = 1.0;
+        let (.., res) =
+            strike_residual(&w, 0, 1, &xd[..2], &xd[2..4], &xd[4..6], [xd[6], xd[7]]).unwrap();
+        let h = 1e-6;
+        let (mut p, mut m) = (x, x);
+        p[k] += h;
+        m[k] -= h;
+        let (fp, fm) = (eval(&p), eval(&m));
+        for i in 0..4 {
+            let fd = (fp[i] - fm[i]) / (2.0 * h);
+            assert!(
+                (fd - res[i].eps).abs() < 1e-5 * (1.0 + fd.abs()),
+                "d res{i}/dx{k}: {} vs {fd}",
+                res[i].eps
+            );
+        }
+    }
+}
