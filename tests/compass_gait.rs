@@ -528,3 +528,72 @@ fn passive_gait_converges_under_mesh_refinement() {
     assert!((t[2] - t[1]).abs() < (t[1] - t[0]).abs(), "{t:?}");
     assert!((w[2] - w[1]).abs() < (w[1] - w[0]).abs(), "{w:?}");
 }
+
+/// Two steps as two phases (foot 1, then foot 2; no relabeling): gait-core's
+/// multiphase path (time links, strikes between phases, the summed advance)
+/// finds the stable passive gait twice over.
+#[test]
+fn two_step_style_repeats_the_passive_gait() {
+    use gaitopt::gait_core::*;
+    use std::sync::Arc;
+    let slope = 3f64.to_radians();
+    let one = compass_gait::compass_style(true, 0.6, None, 40);
+    let mut two = one.clone();
+    two.phases.push(PhaseStyle {
+        name: "stance 2".into(),
+        stance: "foot 2".into(),
+        ..one.phases[0].clone()
+    });
+    two.strikes.push(Strike {
+        new_contact: "foot 1".into(),
+        friction: None,
+    });
+    two.relabel = Relabel::default();
+    let mut effort = two.clone();
+    effort
+        .phases
+        .iter_mut()
+        .for_each(|p| p.actuator_bound = 100.0);
+    effort.step.length = Some(1.2);
+    effort.goal = Goal::Effort {
+        weight: 1.0,
+        divide_by: Normalization::None,
+    };
+    let h = 0.3f64.asin();
+    let guess = |gp: &GaitProblem<PlanarGait>| {
+        gp.linear_guess(
+            &[vec![h, -h], vec![h, -h]],
+            &[vec![-h, h], vec![-h, h]],
+            &[0.7, 0.7],
+        )
+    };
+    let opts = compass_gait::options(TranscriptionKind::HermiteSimpson);
+    let model = Arc::new(compass_gait::compass_model(slope).unwrap());
+    let st = solve_stages(model, vec![effort, two], guess, &opts).unwrap();
+    let s = &st.solution;
+    assert!(s.solution.status.is_success(), "{:?}", st.stages);
+    let (_, single) = compass_gait::solve(slope, true, 0.6, None, 40, &opts).unwrap();
+    let m = &s.metrics;
+    println!(
+        "two-step: advance {} m, cycle {} s, phases {:?}",
+        m.step_length,
+        m.step_time,
+        m.phases.iter().map(|p| p.duration).collect::<Vec<_>>()
+    );
+    assert!((m.step_length - 2.0 * single.metrics.step_length).abs() < 1e-6);
+    assert!((m.step_time - 2.0 * single.metrics.step_time).abs() < 1e-6);
+    // the second phase starts where the first ends in time, and both steps
+    // are the same step (foot 2 stance: the angles trade places)
+    assert!((s.solution.phases[1].initial_time - m.phases[0].duration).abs() < 1e-9);
+    let (a, b) = (
+        &s.solution.phases[0].states[0],
+        &s.solution.phases[1].states[0],
+    );
+    let x1 = &single.solution.phases[0].states[0];
+    for k in 0..4 {
+        assert!((a[k] - x1[k]).abs() < 1e-6, "phase 0 start {k}");
+    }
+    assert!((b[0] - x1[1]).abs() < 1e-6 && (b[1] - x1[0]).abs() < 1e-6);
+    assert!((b[2] - x1[3]).abs() < 1e-6 && (b[3] - x1[2]).abs() < 1e-6);
+    assert!(m.cycle_energy_residual_relative.abs() < 1e-6);
+}
