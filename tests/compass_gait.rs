@@ -597,3 +597,38 @@ fn two_step_style_repeats_the_passive_gait() {
     assert!((b[2] - x1[3]).abs() < 1e-6 && (b[3] - x1[2]).abs() < 1e-6);
     assert!(m.cycle_energy_residual_relative.abs() < 1e-6);
 }
+
+/// The friction cones: with μ below the friction the frictionless optimum
+/// needs (stance and impulse), the cones become active, hold at the
+/// optimum, and cost effort.
+#[test]
+fn friction_cones_bind_and_hold() {
+    use gaitopt::gait_core::*;
+    let opts = compass_gait::options(TranscriptionKind::HermiteSimpson);
+    let (gp, free) = compass_gait::solve(0.0, false, 0.5, None, 40, &opts).unwrap();
+    let need = free.metrics.phases[0].max_friction_ratio;
+    let need_impulse = free.metrics.strikes[0].impulse_friction_ratio;
+    println!("frictionless optimum needs μ = {need} (stance), {need_impulse} (impulse)");
+    let mut style = gp.style().clone();
+    style.phases[0].friction = Some(0.8 * need);
+    style.strikes[0].friction = Some(0.8 * need_impulse);
+    let cone = GaitProblem::new(gp.model().clone(), style).unwrap();
+    let s = cone
+        .solve(
+            &gaitopt::ocp_core::Guess::Solution(Box::new(free.solution.clone())),
+            &opts,
+        )
+        .unwrap();
+    assert!(s.solution.status.is_success(), "{:?}", s.solution.status);
+    let m = &s.metrics;
+    println!(
+        "with cones: J = {} (free {}), ratios {} / {}",
+        s.solution.objective,
+        free.solution.objective,
+        m.phases[0].max_friction_ratio,
+        m.strikes[0].impulse_friction_ratio
+    );
+    assert!(m.phases[0].max_friction_ratio <= 0.8 * need + 1e-6);
+    assert!(m.strikes[0].impulse_friction_ratio <= 0.8 * need_impulse + 1e-6);
+    assert!(s.solution.objective > free.solution.objective);
+}

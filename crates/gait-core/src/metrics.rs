@@ -17,6 +17,8 @@ pub struct StrikeMetrics {
     pub step: [f64; 2],
     /// Impulse on the striking contact `(t, n)` \[N s\].
     pub impulse: [f64; 2],
+    /// `|Λ_t| / Λ_n` (the friction coefficient the impact needs).
+    pub impulse_friction_ratio: f64,
     /// Carnot loss `½ Δq̇ᵀ M Δq̇` \[J\].
     pub energy_loss: f64,
     /// Kinetic energy drop `T⁻ − T⁺` \[J\] (equals the loss for an exact impact).
@@ -43,6 +45,9 @@ pub struct PhaseMetrics {
     pub duration: f64,
     /// Smallest normal contact force on the solution grid \[N\].
     pub min_normal_force: f64,
+    /// Largest `|λ_t| / λ_n` on the solution grid (the friction coefficient
+    /// the phase needs).
+    pub max_friction_ratio: f64,
     /// Smallest clearance height inside the clearance windows \[m\] (∞ if none).
     pub min_clearance: f64,
     /// Actuator work `∫(B u)·q̇ dt` \[J\].
@@ -108,11 +113,13 @@ impl<M: GaitModel> GaitProblem<M> {
             let ph = &sol.phases[i];
             let c = res.stance[i];
             let mut min_force = f64::INFINITY;
+            let mut max_ratio: f64 = 0.0;
             let mut min_clear = f64::INFINITY;
             for (k, x) in ph.states.iter().enumerate() {
                 let u = &ph.controls[k];
                 let (_, lam) = stance_dynamics(m, c, &x[..r], &x[r..], u)?;
                 min_force = min_force.min(lam[1]);
+                max_ratio = max_ratio.max(lam[0].abs() / lam[1].max(1e-300));
                 let (q, qd) = full_state(m, c, &x[..r], &x[r..])?;
                 let mut jac = vec![0.0; 2 * n];
                 for (point, h, windows) in &res.clearances[i] {
@@ -135,6 +142,7 @@ impl<M: GaitModel> GaitProblem<M> {
             phases.push(PhaseMetrics {
                 duration: ph.duration,
                 min_normal_force: min_force,
+                max_friction_ratio: max_ratio,
                 min_clearance: min_clear,
                 actuator_work: work,
                 effort: ph.integrals[EFFORT_INTEGRAL],
@@ -176,6 +184,7 @@ impl<M: GaitModel> GaitProblem<M> {
             strikes.push(StrikeMetrics {
                 step: pb,
                 impulse: [v[0], v[1]],
+                impulse_friction_ratio: v[0].abs() / v[1].max(1e-300),
                 energy_loss: loss,
                 kinetic_energy_drop: tm - tp,
                 release_velocity: va,
