@@ -29,6 +29,7 @@ impl<M: GaitModel> GaitProblem<M> {
         if steps == 0 {
             return Err(invalid("steps", 0.0, ">= 1"));
         }
+        self.check_solution(sol)?;
         let m = self.model.as_ref();
         let r = m.num_coordinates() - 2;
         let mut out = GaitChecks {

@@ -4,7 +4,7 @@
 //! mechanics.
 
 use crate::build::{EFFORT_INTEGRAL, GaitProblem, WORK_INTEGRAL};
-use crate::error::Result;
+use crate::error::{GaitError, Result};
 use crate::model::GaitModel;
 use crate::stance::{full_state, pinned_velocity, solve_impact_set, stance_dynamics};
 use ocp_core::{Guess, Solution, SolveOptions};
@@ -100,8 +100,47 @@ impl<M: GaitModel> GaitProblem<M> {
         Ok(GaitSolution { solution, metrics })
     }
 
+    /// Check that `sol` has this problem's phases, states, inputs and strike
+    /// variables (a solution of another problem is an error, not a panic).
+    pub fn check_solution(&self, sol: &Solution) -> Result<()> {
+        let np = self.style.phases.len();
+        let nx = 2 * (self.model.num_coordinates() - 2);
+        let nu = self.model.actuator_names().len();
+        let bad = |reason: String| GaitError::Inconsistent {
+            field: "solution".into(),
+            reason,
+        };
+        if sol.phases.len() != np {
+            return Err(bad(format!(
+                "{} phases, the style has {np}",
+                sol.phases.len()
+            )));
+        }
+        for (i, ph) in sol.phases.iter().enumerate() {
+            if ph.states.is_empty()
+                || ph.states.iter().any(|x| x.len() != nx)
+                || ph.controls.len() != ph.states.len()
+                || ph.controls.iter().any(|u| u.len() != nu)
+                || ph.integrals.len() < 2
+            {
+                return Err(bad(format!(
+                    "phase {i} does not have {nx} states and {nu} inputs at every point"
+                )));
+            }
+        }
+        if self
+            .strike_events
+            .iter()
+            .any(|&e| sol.event_variables.get(e).is_none_or(|v| v.len() != 2))
+        {
+            return Err(bad("the strike events carry no impulse variables".into()));
+        }
+        Ok(())
+    }
+
     /// The metrics of a solution of this problem.
     pub fn metrics(&self, sol: &Solution) -> Result<GaitMetrics> {
+        self.check_solution(sol)?;
         let m = self.model.as_ref();
         let n = m.num_coordinates();
         let r = n - 2;

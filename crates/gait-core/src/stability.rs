@@ -155,6 +155,7 @@ impl<M: GaitModel> GaitProblem<M> {
 
     /// Floquet multipliers of the solved gait (see the module docs).
     pub fn floquet(&self, sol: &Solution, opts: &ReturnMapOptions) -> Result<FloquetReport> {
+        self.check_solution(sol)?;
         let x0 = sol.phases[0].states[0].clone();
         let n = x0.len();
         let (p0, cycle_time) = self.return_map(sol, &x0, opts)?;

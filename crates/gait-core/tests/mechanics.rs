@@ -255,3 +255,38 @@ fn strike_residual_derivatives_match_finite_differences() {
         }
     }
 }
+
+#[test]
+fn a_solution_of_another_problem_is_an_error() {
+    // a one-phase style and a two-phase style on the same model
+    let gp1 = GaitProblem::new(Arc::new(walker()), style()).unwrap();
+    let mut two = style();
+    two.phases.push(PhaseStyle {
+        stance: "b".into(),
+        intervals: 10,
+        ..Default::default()
+    });
+    two.strikes.push(Strike {
+        new_contact: "a".into(),
+        friction: None,
+    });
+    two.relabel = Relabel::default();
+    let gp2 = GaitProblem::new(Arc::new(walker()), two).unwrap();
+    // problem 1's starting point (no iterations) as a solution
+    let sol = gp1
+        .problem()
+        .solve(
+            &ocp_core::Guess::Auto,
+            &ocp_core::SolveOptions {
+                nlp: nlp_ipm::Options {
+                    max_iter: 0,
+                    ..Default::default()
+                },
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    assert!(gp1.check_solution(&sol).is_ok());
+    let e = gp2.metrics(&sol).unwrap_err().to_string();
+    assert!(e.contains("solution") && e.contains("phases"), "{e}");
+}
