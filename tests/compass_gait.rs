@@ -503,6 +503,18 @@ fn gait_core_mechanics_equal_the_hand_written_equations() {
     let (q, qm) = full_state(&model, 0, &pre[..2], &pre[2..]).unwrap();
     let (qp, imp) = solve_impact(&model, 1, &q, &qm).unwrap();
     let hand = impact(&pre); // relabeled: [θ2, θ1, θ̇2⁺, θ̇1⁺]
+    // the style's leg swap is planar's swap permutation of the two legs
+    use gaitopt::autodiff_dyn::planar::BodyId;
+    let perm = model
+        .planar()
+        .swap_permutation(&[(BodyId(0), BodyId(1))])
+        .unwrap();
+    assert_eq!(
+        perm,
+        compass_gait::compass_style(true, 0.6, None, 10)
+            .relabel
+            .coordinates
+    );
     assert!((qp[2] - hand[3]).abs() < 1e-10 && (qp[3] - hand[2]).abs() < 1e-10);
     assert!(imp[1] > 0.0);
 }
