@@ -76,6 +76,21 @@ impl Default for SolveSettings {
 }
 
 impl SolveSettings {
+    /// The settings for a guess that is a converged solution given without
+    /// its multipliers (a reference solution, or the optimum of a nearby
+    /// problem): the warm-start barrier parameter and bound pushes, so that
+    /// the first steps stay in the guess's neighbourhood instead of
+    /// re-centring it as a cold start would (`bound_push` 1e-2, μ = 0.1).
+    pub fn starting_at_an_optimum(&self) -> Self {
+        let mut s = self.clone();
+        s.nlp.mu_init = self.warm_start_mu_init;
+        s.nlp.bound_push = s.nlp.warm_start_bound_push;
+        s.nlp.bound_frac = s.nlp.warm_start_bound_frac;
+        s.nlp.slack_bound_push = s.nlp.warm_start_slack_bound_push;
+        s.nlp.slack_bound_frac = s.nlp.warm_start_slack_bound_frac;
+        s
+    }
+
     /// From the run configuration.
     pub fn from_config(cfg: &RunConfig) -> Self {
         Self {
@@ -515,9 +530,8 @@ pub fn solve_default(
                     reason: format!("{path}: {e}"),
                 }
             })?;
-        let mut s = settings.clone();
-        s.nlp.mu_init = settings.warm_start_mu_init;
-        return solve_gait_from(gp, &s, None);
+        // The reference is a converged solution (without multipliers).
+        return solve_gait_from(gp, &settings.starting_at_an_optimum(), None);
     }
     if cfg.gait.style == config::StyleKind::FourPhase && warm.is_none() {
         // start the four-phase problem from the two-phase optimum on the first mesh
@@ -577,10 +591,17 @@ pub fn solve_contact_implicit(
             ..opts.clone()
         };
         let mut gp = TwoPhase.build(model.clone(), &o)?;
-        if last.is_none() {
+        let first = last.is_none();
+        if first {
             TwoPhase::contact_implicit_guess(&mut gp, &two.solution, 0.0, 0.0);
         }
-        let mut r = solve_gait_from(gp, &single, last.as_ref().map(|r| &r.solution))?;
+        // The first relaxation starts at the two-phase optimum.
+        let stage = if first {
+            single.starting_at_an_optimum()
+        } else {
+            single.clone()
+        };
+        let mut r = solve_gait_from(gp, &stage, last.as_ref().map(|r| &r.solution))?;
         history.extend(r.mesh_history.iter().cloned());
         iterations += r.iterations;
         seconds += r.solve_seconds;
