@@ -7,10 +7,11 @@
 //!     [--emit-starts FILE] [--max-iter 3000] [--opt name=value ...]
 //! ```
 //!
-//! Draws `--starts` perturbations of the default two-phase guess (the draws
-//! of the test `perturbed_guesses_never_panic` for the same seed: step
-//! lengths and phase durations scaled by factors in [0.8, 1.2], the three
-//! angle states of each phase offset by a constant in [−10°, 10°]), solves
+//! Draws `--starts` perturbations of the default two-phase guess
+//! ([`crutch_model::robustness`], the draws of the test
+//! `perturbed_starts_converge` for the same seed: step lengths and phase
+//! durations scaled by factors in [0.8, 1.2], the three angle states of each
+//! phase offset by a constant in [−10°, 10°]), solves
 //! each one cold on one mesh, and classifies the result against the
 //! unperturbed solve: the same optimum (J within 1e-4 relative), another
 //! local optimum, or a failure. With `--json` each start is one JSON line
@@ -24,11 +25,11 @@
 use std::sync::Arc;
 
 use clap::Parser;
-use crutch_model::gait::{GaitResult, SolveSettings, solve_gait};
+use crutch_model::gait::{SolveSettings, solve_gait};
+use crutch_model::robustness::draw_starts;
 use crutch_model::styles::{GaitStyle, StyleOptions, TwoPhase};
 use crutch_model::{CrutchModel, CrutchParameters};
-use ocp_core::{Trajectory, TranscriptionKind};
-use rand::{Rng, SeedableRng};
+use ocp_core::TranscriptionKind;
 use serde::Serialize;
 
 #[derive(Parser, Debug)]
@@ -67,18 +68,6 @@ struct Args {
     only: Option<usize>,
 }
 
-/// One perturbed start: the absolute guess values and the angle offsets.
-#[derive(Serialize, Clone, Debug)]
-struct Start {
-    start: usize,
-    guess_l1_m: f64,
-    guess_l2_m: f64,
-    guess_t1_s: f64,
-    guess_t3_s: f64,
-    /// Per phase, the offsets of (σ, φ, θ) [rad] added to every guess sample.
-    angle_offsets_rad: Vec<[f64; 3]>,
-}
-
 #[derive(Serialize)]
 struct Line<'a> {
     start: usize,
@@ -99,34 +88,6 @@ struct SummaryLine {
     nodes: usize,
     transcription: String,
     seed: u64,
-}
-
-/// The draws of `perturbed_guesses_never_panic` (same order of calls).
-fn draw_starts(base: &StyleOptions, seed: u64, n: usize, phases: usize) -> Vec<Start> {
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    (0..n)
-        .map(|k| {
-            let mut f = || 1.0 + rng.gen_range(-0.2..0.2);
-            let (a, b, c, d) = (f(), f(), f(), f());
-            let angle_offsets_rad = (0..phases)
-                .map(|_| {
-                    let mut o = [0.0; 3];
-                    for v in o.iter_mut() {
-                        *v = rng.gen_range(-10.0f64..10.0).to_radians();
-                    }
-                    o
-                })
-                .collect();
-            Start {
-                start: k,
-                guess_l1_m: base.guess_l1_m * a,
-                guess_l2_m: base.guess_l2_m * b,
-                guess_t1_s: base.guess_t1_s * c,
-                guess_t3_s: base.guess_t3_s * d,
-                angle_offsets_rad,
-            }
-        })
-        .collect()
 }
 
 fn nlp_options(args: &Args) -> Result<nlp_ipm::Options, String> {
@@ -215,7 +176,10 @@ fn run(args: &Args) -> Result<(), String> {
             continue;
         }
         ran += 1;
-        let r = solve_start(&model, &base, s, &settings)?;
+        let gp = s
+            .two_phase_problem(model.clone(), &base)
+            .map_err(|e| e.to_string())?;
+        let r = solve_gait(gp, &settings).map_err(|e| e.to_string())?;
         let j = r.metrics.objective;
         let class = if !r.success() {
             failed += 1;
@@ -262,32 +226,4 @@ fn run(args: &Args) -> Result<(), String> {
         serde_json::to_string(&summary).map_err(|e| e.to_string())?
     );
     Ok(())
-}
-
-fn solve_start(
-    model: &Arc<CrutchModel>,
-    base: &StyleOptions,
-    s: &Start,
-    settings: &SolveSettings,
-) -> Result<GaitResult, String> {
-    let opts = StyleOptions {
-        guess_l1_m: s.guess_l1_m,
-        guess_l2_m: s.guess_l2_m,
-        guess_t1_s: s.guess_t1_s,
-        guess_t3_s: s.guess_t3_s,
-        ..base.clone()
-    };
-    let mut gp = TwoPhase
-        .build(model.clone(), &opts)
-        .map_err(|e| e.to_string())?;
-    for (ph, offs) in gp.guess.phases.iter_mut().zip(&s.angle_offsets_rad) {
-        if let Trajectory::Samples { values, .. } = &mut ph.states {
-            for v in values.iter_mut() {
-                for i in 0..3 {
-                    v[i] += offs[i];
-                }
-            }
-        }
-    }
-    solve_gait(gp, settings).map_err(|e| e.to_string())
 }

@@ -42,6 +42,7 @@ pub mod linalg;
 pub mod model;
 pub mod params;
 pub mod planar_model;
+pub mod robustness;
 pub mod styles;
 
 pub use model::{Contact, CrutchModel, Phase};
