@@ -21,15 +21,15 @@ use crate::styles::{GaitProblem, GaitStyle, StyleError, StyleOptions, TwoPhase};
 pub struct PerturbedStart {
     /// Index of the start in its draw.
     pub start: usize,
-    /// Guessed crutch step L₁ [m].
+    /// Guessed crutch step L₁ (m).
     pub guess_l1_m: f64,
-    /// Guessed foot step L₂ [m].
+    /// Guessed foot step L₂ (m).
     pub guess_l2_m: f64,
-    /// Guessed stance duration T₁ [s].
+    /// Guessed stance duration T₁ (s).
     pub guess_t1_s: f64,
-    /// Guessed swing duration T₃ [s].
+    /// Guessed swing duration T₃ (s).
     pub guess_t3_s: f64,
-    /// Per phase, the offsets of (σ, φ, θ) [rad] added to every guess sample
+    /// Per phase, the offsets of (σ, φ, θ) in rad added to every guess sample
     /// (counter-clockwise positive).
     pub angle_offsets_rad: Vec<[f64; 3]>,
 }
