@@ -1,4 +1,5 @@
-//! The augmented (KKT) system and its sparse LDLᵀ factorization with faer.
+//! The augmented (KKT) system and its sparse LDLᵀ factorization
+//! ([`MultifrontalLdl`]: threshold pivoting, delayed pivots).
 //!
 //! Variable order `[x (n) | s (m_d) | y (m)]`; lower triangle stored with the
 //! full diagonal in the pattern, so that δ_w/δ_c never change it:
@@ -10,10 +11,10 @@
 //! ```
 //!
 //! `E_d` selects the inequality rows (slack k belongs to constraint
-//! `ineq[k]`). The AMD ordering and the symbolic factorization are computed
-//! once in [`Kkt::new`]; each [`Kkt::factor`] refills the values through a
-//! precomputed slot map and refactors numerically into preallocated storage
-//! with one pre-sized `MemBuffer`. The inertia is read from D.
+//! `ineq[k]`). The AMD ordering and the symbolic analysis are computed once
+//! in [`Kkt::new`]; each [`Kkt::factor`] refills the values through a
+//! precomputed slot map and refactors numerically. The inertia is read from
+//! the pivots of D.
 
 use crate::ldl::MultifrontalLdl;
 use faer::dyn_stack::{MemBuffer, MemStack};

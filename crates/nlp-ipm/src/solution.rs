@@ -49,8 +49,8 @@ pub struct Timings {
     pub evaluation: f64,
     /// Time spent in numeric factorizations of the KKT matrix.
     pub factorization: f64,
-    /// Number of numeric factorizations of the main KKT matrix (LDLᵀ and
-    /// LBLᵀ; the restoration phase's are timed above but not counted).
+    /// Number of numeric factorizations of the main KKT matrix (the
+    /// restoration phase's are timed above but not counted).
     #[serde(default)]
     pub factorizations: usize,
     /// Time spent in triangular solves and iterative refinement.
