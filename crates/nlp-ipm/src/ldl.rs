@@ -603,8 +603,8 @@ fn partial_factor(
             l[k * nf + i] = f[at(i, k)];
         }
     }
-    // Delayed columns (npiv..nfs) were updated in the panel; copy their
-    // lower part back for the contribution block (rows ≥ npiv).
+    // Delayed columns (npiv..nfs) were updated in the panel, so rows and
+    // columns ≥ npiv of `f` now hold the contribution block.
     (npiv, (l, d, sub))
 }
 
