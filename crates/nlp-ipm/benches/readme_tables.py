@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerate the result tables of crates/nlp-ipm/README.md (between the
+"""Regenerate the result tables of docs/studies/nlp-ipm-benchmarks.md (between the
 <!-- name --> ... <!-- /name --> markers) from fresh runs:
 
   - the HS tests (4 option variants) via `cargo test --release -p nlp-ipm --test hs`,
@@ -100,10 +100,14 @@ def vdp_table(jsonl, ipdir):
     return "\n".join(lines)
 
 
+# The tables live in the study page, not in the crate README.
+TARGET = os.path.join(CRATE, "..", "..", "docs", "studies", "nlp-ipm-benchmarks.md")
+
+
 def replace(text, name, body):
     pat = re.compile(rf"(<!-- {name} -->\n)(?:.*?\n)?(<!-- /{name} -->)", re.S)
     if not pat.search(text):
-        sys.exit(f"marker {name} not found in README.md")
+        sys.exit(f"marker {name} not found in {TARGET}")
     return pat.sub(lambda m: m.group(1) + body + "\n" + m.group(2), text)
 
 
@@ -111,7 +115,7 @@ def main():
     jsonl, ipdir = sys.argv[1], sys.argv[2]
     ipopt = json.load(open(os.path.join(HERE, "ipopt_hs_variants.json")))
     ours = run_tests()
-    path = os.path.join(CRATE, "README.md")
+    path = TARGET
     text = open(path).read()
     text = replace(text, "hs-table", hs_table(ours, ipopt))
     text = replace(text, "vdp-table", vdp_table(jsonl, ipdir))
