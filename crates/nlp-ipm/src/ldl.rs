@@ -78,6 +78,9 @@ pub(crate) struct MultifrontalLdl {
     /// the pivot's row in the original matrix (for a 2×2 block |det| against
     /// the product of its two rows' scales) count as zero.
     pub zero_tolerance: f64,
+    /// Scratch of the dense front and of W = L D, reused across fronts.
+    front_buf: Vec<f64>,
+    w_buf: Vec<f64>,
     /// Largest |entry| of each row of the matrix being factorized.
     colscale: Vec<f64>,
     /// Symmetric scaling S of the last factorization, and the scaled values.
@@ -156,6 +159,8 @@ impl MultifrontalLdl {
             pos: vec![usize::MAX; dim],
             pivot_tolerance: 1e-6,
             zero_tolerance: 1e-14,
+            front_buf: Vec::new(),
+            w_buf: Vec::new(),
             colscale: vec![0.0; dim],
             scale: vec![1.0; dim],
             scaled: Vec::new(),
@@ -217,7 +222,9 @@ impl MultifrontalLdl {
                 self.pos[g] = p;
             }
             // Dense front, column-major, lower triangle assembled.
-            let mut f = vec![0.0; nf * nf];
+            let mut f = std::mem::take(&mut self.front_buf);
+            f.clear();
+            f.resize(nf * nf, 0.0);
             for j in self.begin[s]..self.end[s] {
                 let pj = self.pos[j];
                 for &(i, k) in &self.col_entries[j] {
@@ -240,8 +247,15 @@ impl MultifrontalLdl {
             }
             self.children[s] = kids;
             let root = self.pattern[s].is_empty();
-            let (npiv, fac) = partial_factor(
+            let mut fac = Factors {
+                l: std::mem::take(&mut self.fronts[s].l),
+                d: std::mem::take(&mut self.fronts[s].d),
+                sub: std::mem::take(&mut self.fronts[s].sub),
+                w: std::mem::take(&mut self.w_buf),
+            };
+            let npiv = partial_factor(
                 &mut f,
+                &mut fac,
                 nf,
                 nfs,
                 &mut idx,
@@ -254,9 +268,12 @@ impl MultifrontalLdl {
             for &g in &idx {
                 self.pos[g] = usize::MAX;
             }
+            self.w_buf = std::mem::take(&mut fac.w);
             if inertia.zero > 0 {
                 // The matrix is singular; the caller does not use the factor.
-                self.fronts[s].rows = idx;
+                let front = &mut self.fronts[s];
+                (front.rows, front.l, front.d, front.sub) = (idx, fac.l, fac.d, fac.sub);
+                self.front_buf = f;
                 self.scaled = sv;
                 return inertia;
             }
@@ -272,11 +289,12 @@ impl MultifrontalLdl {
                 }
                 self.pending[s] = Some((idx[npiv..].to_vec(), cb));
             }
+            self.front_buf = f;
             let front = &mut self.fronts[s];
             front.npiv = npiv;
-            front.l = fac.0;
-            front.d = fac.1;
-            front.sub = fac.2;
+            front.l = fac.l;
+            front.d = fac.d;
+            front.sub = fac.sub;
             front.rows = idx;
         }
         if !self.min_pivot.is_finite() {
@@ -369,7 +387,14 @@ impl MultifrontalLdl {
     }
 }
 
-type Factors = (Vec<f64>, Vec<f64>, Vec<f64>);
+/// Output buffers of [`partial_factor`] (reused across factorizations): L,
+/// D, D's 2×2 off-diagonals, and the scratch W = L D of the Schur update.
+struct Factors {
+    l: Vec<f64>,
+    d: Vec<f64>,
+    sub: Vec<f64>,
+    w: Vec<f64>,
+}
 
 /// The zero-pivot test, relative to the scale of the pivot's rows.
 struct ZeroTest<'a> {
@@ -390,11 +415,12 @@ impl ZeroTest<'_> {
 /// triangle valid): eliminate as many of the first `nfs` (fully summed)
 /// columns as pass the threshold test `u` (0: accept the best pivot, for
 /// roots), swapping them symmetrically to the front and permuting `idx`
-/// alike. Updates the trailing block to the Schur complement. Returns the
-/// number of pivots and (L, D, D's 2×2 off-diagonals).
+/// alike. Updates the trailing block to the Schur complement, writes L, D
+/// and D's 2×2 off-diagonals into `out`, and returns the number of pivots.
 #[allow(clippy::too_many_arguments)]
 fn partial_factor(
     f: &mut [f64],
+    out: &mut Factors,
     nf: usize,
     nfs: usize,
     idx: &mut [usize],
@@ -403,7 +429,7 @@ fn partial_factor(
     inertia: &mut Inertia,
     min_pivot: &mut f64,
     max_pivot: &mut f64,
-) -> (usize, Factors) {
+) -> usize {
     // Work on the full symmetric panel of the fully summed columns: make the
     // upper part of the panel's square block explicit so that column j of
     // the panel holds every row.
@@ -413,8 +439,9 @@ fn partial_factor(
             f[at(r, c)] = f[at(c, r)];
         }
     }
-    let mut d = Vec::with_capacity(nfs);
-    let mut sub = Vec::with_capacity(nfs);
+    let Factors { l, d, sub, w } = out;
+    d.clear();
+    sub.clear();
     let mut p = 0;
     // Column maximum over rows ≥ p except `skip` rows.
     let colmax = |f: &[f64], j: usize, p: usize, skip: [usize; 2]| -> (f64, usize) {
@@ -565,7 +592,8 @@ fn partial_factor(
     // rebuilt from D.
     if npiv > 0 && nf > nfs {
         let m = nf - nfs;
-        let mut w = vec![0.0; m * npiv];
+        w.clear();
+        w.resize(m * npiv, 0.0);
         let mut k = 0;
         while k < npiv {
             if sub[k] != 0.0 {
@@ -597,7 +625,8 @@ fn partial_factor(
             }
         }
     }
-    let mut l = vec![0.0; nf * npiv];
+    l.clear();
+    l.resize(nf * npiv, 0.0);
     for k in 0..npiv {
         for i in k + 1..nf {
             l[k * nf + i] = f[at(i, k)];
@@ -605,7 +634,7 @@ fn partial_factor(
     }
     // Delayed columns (npiv..nfs) were updated in the panel, so rows and
     // columns ≥ npiv of `f` now hold the contribution block.
-    (npiv, (l, d, sub))
+    npiv
 }
 
 /// Symmetric swap of positions a and b (both < nfs) in the panel.

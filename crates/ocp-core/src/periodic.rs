@@ -73,32 +73,26 @@ impl Periodicity {
 
     /// Set the shift of the row whose target is `target`.
     pub fn with_shift(mut self, target: usize, shift: f64) -> Result<Self> {
-        let r = self
-            .rows
-            .iter_mut()
-            .find(|r| r.target == target)
-            .ok_or_else(|| OcpError::InvalidReference {
-                location: "periodicity".into(),
-                field: format!("shift target {target}"),
-                reason: "no row has this target".into(),
-            })?;
-        r.shift = shift;
+        self.row_mut(target, "shift")?.shift = shift;
         Ok(self)
     }
 
     /// Set the sign of the row whose target is `target`.
     pub fn with_sign(mut self, target: usize, sign: f64) -> Result<Self> {
-        let r = self
-            .rows
+        self.row_mut(target, "sign")?.sign = sign;
+        Ok(self)
+    }
+
+    /// The row whose target is `target`; `what` names the setting in errors.
+    fn row_mut(&mut self, target: usize, what: &str) -> Result<&mut PeriodicRow> {
+        self.rows
             .iter_mut()
             .find(|r| r.target == target)
             .ok_or_else(|| OcpError::InvalidReference {
                 location: "periodicity".into(),
-                field: format!("sign target {target}"),
+                field: format!("{what} target {target}"),
                 reason: "no row has this target".into(),
-            })?;
-        r.sign = sign;
-        Ok(self)
+            })
     }
 
     /// Check the indices against the state counts and the values for
