@@ -295,19 +295,34 @@ fn mesh_convergence_both_transcriptions() {
 /// with the unpivoted one 11 ended RestorationFailed. Any failure is new.
 #[test]
 fn perturbed_starts_converge() {
+    perturbed_starts(TranscriptionKind::HermiteSimpson, 12);
+}
+
+/// The same 20 draws, trapezoidal: every start converges (IPOPT + MUMPS:
+/// all 20), 10 to the unperturbed optimum. Before the integral variables
+/// had nominals and before the second-level restoration, start 3 ended
+/// RestorationFailed (nlp-ipm SOLVER_ISSUES §14).
+#[test]
+fn perturbed_trapezoidal_starts_converge() {
+    perturbed_starts(TranscriptionKind::Trapezoidal, 8);
+}
+
+/// Seed 2026, 20 perturbed starts on 10 intervals per phase: no start may
+/// fail, at least `min_same` reach the unperturbed optimum.
+fn perturbed_starts(transcription: TranscriptionKind, min_same: usize) {
     use crutch_model::robustness::draw_starts;
     let _serial = serial();
     let base = StyleOptions {
         intervals: 10,
         ..Default::default()
     };
-    let s = settings(TranscriptionKind::HermiteSimpson, vec![10]);
+    let s = settings(transcription, vec![10]);
     let reference = solve(&base, &TwoPhase, &s);
     assert!(reference.success());
     let j0 = reference.metrics.objective;
     let (mut same, mut failed) = (0, Vec::new());
     for start in draw_starts(&base, 2026, 20, 2) {
-        let mut st = settings(TranscriptionKind::HermiteSimpson, vec![10]);
+        let mut st = settings(transcription, vec![10]);
         st.nlp.max_iter = 3000;
         let gp = start.two_phase_problem(model(), &base).unwrap();
         let r = solve_gait(gp, &st).expect("a solve returns a result, not an error");
@@ -324,7 +339,7 @@ fn perturbed_starts_converge() {
     }
     assert!(failed.is_empty(), "failed starts: {failed:?}");
     assert!(
-        same >= 12,
+        same >= min_same,
         "{same} of 20 reach the unperturbed optimum J = {j0}"
     );
 }

@@ -234,7 +234,7 @@ impl Core {
     }
 
     /// Evaluate f and g at `self.w_t`; θ and φ there, or None.
-    fn eval_trial(&mut self, nlp: &mut dyn InnerNlp) -> Option<(f64, f64)> {
+    pub(crate) fn eval_trial(&mut self, nlp: &mut dyn InnerNlp) -> Option<(f64, f64)> {
         let n = self.lay.n;
         let f = nlp.eval_f(&self.w_t[..n])?;
         if !nlp.eval_g(&self.w_t[..n], &mut self.g_t) {

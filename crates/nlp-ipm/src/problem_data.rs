@@ -44,6 +44,15 @@ pub(crate) trait InnerNlp {
     fn resto_exit_check(&mut self, _w: &[f64]) -> bool {
         false
     }
+    /// Restoration NLP only: IPOPT's second-level restoration
+    /// (`RestoRestorationPhase`). Given the restoration core's primal vector
+    /// `x` (its variables, without slacks), its primal residual `rc` and its
+    /// μ, reset the elastic variables p, n to the minimisers of the barrier
+    /// problem for the fixed original x and slacks. False when the NLP has no
+    /// elastic variables.
+    fn reset_elastic(&self, _x: &mut [f64], _rc: &[f64], _mu: f64) -> bool {
+        false
+    }
     /// Unscaled full x and λ for the user callback.
     fn unscaled_view(&mut self, _x: &[f64], _y: &[f64], _x_out: &mut [f64], _lam_out: &mut [f64]) {}
 }

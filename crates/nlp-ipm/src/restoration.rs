@@ -139,6 +139,17 @@ impl InnerNlp for RestoNlp<'_> {
     fn report(&mut self, _x: &[f64], _f: f64, _g: &[f64]) -> (f64, f64) {
         self.last_report
     }
+    fn reset_elastic(&self, x: &mut [f64], rc: &[f64], mu: f64) -> bool {
+        let (n, m) = (self.n, self.m);
+        for j in 0..m {
+            // rc = c(x) − p + n, so the original residual is rc + p − n.
+            let c = rc[j] + x[n + j] - x[n + m + j];
+            let (p, nn) = elastic_pair(c, mu, self.rho);
+            x[n + j] = p;
+            x[n + m + j] = nn;
+        }
+        true
+    }
     fn resto_exit_check(&mut self, w: &[f64]) -> bool {
         let (n, m) = (self.n, self.m);
         let nr = n + 2 * m;
@@ -165,6 +176,16 @@ impl InnerNlp for RestoNlp<'_> {
         let phi = barrier_objective(&self.orig_lay, f, &self.w_orig, self.orig_mu);
         theta <= self.theta_target && phi.is_finite() && self.orig_filter.acceptable(theta, phi)
     }
+}
+
+/// The elastic pair (p, n) ≥ 0 with p − n = c that minimises
+/// ρ (p + n) − μ (ln p + ln n): n solves n² − (μ/ρ − c) n − μ c/(2ρ) = 0
+/// (IPOPT's quadratic formula, used both to start the restoration phase and
+/// for the second-level restoration).
+fn elastic_pair(c: f64, mu: f64, rho: f64) -> (f64, f64) {
+    let a = mu / (2.0 * rho) - 0.5 * c;
+    let nn = (a + (a * a + mu * c / (2.0 * rho)).max(0.0).sqrt()).max(1e-300);
+    ((c + nn).max(1e-300), nn)
 }
 
 /// Run the restoration phase from the current iterate of `core`. On `Ok` the
@@ -277,11 +298,7 @@ pub(crate) fn run_restoration(
         let w = &mut rcore.it.w;
         w[..n].copy_from_slice(&core.it.w[..n]);
         for j in 0..m {
-            let c = core.rc[j];
-            let a = mu_r / (2.0 * rho) - 0.5 * c;
-            let nn = a + (a * a + mu_r * c / (2.0 * rho)).max(0.0).sqrt();
-            let nn = nn.max(1e-300);
-            let pp = (c + nn).max(1e-300);
+            let (pp, nn) = elastic_pair(core.rc[j], mu_r, rho);
             w[n + j] = pp;
             w[n + m + j] = nn;
         }
@@ -389,4 +406,32 @@ pub(crate) fn run_restoration(
     // the caller adds one for the step that returns to the original problem.
     sh.iter = sh.iter.saturating_sub(1);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::elastic_pair;
+
+    /// p − n = c, both positive, and the barrier stationarity
+    /// 2ρ = μ/p + μ/n holds (the pair minimises ρ(p + n) − μ(ln p + ln n)).
+    #[test]
+    fn elastic_pair_is_the_barrier_minimiser() {
+        for &(c, mu, rho) in &[
+            (3.0, 0.1, 1000.0),
+            (-2.5, 1e-3, 1000.0),
+            (0.0, 1.0, 10.0),
+            (1e-8, 1e-9, 1000.0),
+            (-40.0, 3.0, 1.0),
+        ] {
+            let (p, n) = elastic_pair(c, mu, rho);
+            assert!(p > 0.0 && n > 0.0, "c = {c}: p = {p}, n = {n}");
+            assert!(
+                (p - n - c).abs() <= 1e-12 * (1.0 + c.abs()),
+                "c = {c}: p − n = {}",
+                p - n
+            );
+            let stat = 2.0 * rho - mu / p - mu / n;
+            assert!(stat.abs() <= 1e-8 * rho, "c = {c}: stationarity {stat}");
+        }
+    }
 }

@@ -831,7 +831,13 @@ impl Core {
                     return CoreExit::Finished(Status::Acceptable);
                 }
                 if self.is_resto {
-                    return CoreExit::Finished(Status::RestorationFailed);
+                    // The restoration phase cannot call itself: IPOPT's
+                    // second-level restoration resets the elastic variables.
+                    if !self.second_level_restoration(nlp, filter_has_current) {
+                        return CoreExit::Finished(Status::RestorationFailed);
+                    }
+                    sh.iter += 1;
+                    continue;
                 }
                 match crate::restoration::run_restoration(self, nlp, sh, !filter_has_current) {
                     Ok(()) => {}
@@ -892,6 +898,42 @@ impl Core {
         self.info.alpha_pr = ap;
         self.info.alpha_du = ad;
         Ok(())
+    }
+
+    /// IPOPT's `RestoRestorationPhase`, for the restoration core whose line
+    /// search failed: keep x and the slacks, reset the elastic variables p, n
+    /// to their barrier minimisers for that x (the restoration problem's
+    /// constraints then hold exactly), keep every multiplier. False when the
+    /// point is already feasible for the restoration problem, or the NLP has
+    /// no elastic variables.
+    fn second_level_restoration(
+        &mut self,
+        nlp: &mut dyn InnerNlp,
+        filter_has_current: bool,
+    ) -> bool {
+        if self.theta() <= 1e-2 * self.opts.tol {
+            return false;
+        }
+        if !filter_has_current {
+            let phi = barrier_objective(&self.lay, self.f, &self.it.w, self.mu);
+            self.filter.add(self.theta(), phi);
+        }
+        let n = self.lay.n;
+        self.w_t.copy_from_slice(&self.it.w);
+        if !nlp.reset_elastic(&mut self.w_t[..n], &self.rc, self.mu)
+            || self.eval_trial(nlp).is_none()
+        {
+            return false;
+        }
+        self.alpha_pr = 0.0;
+        self.alpha_du = 0.0;
+        self.trial_derivs_valid = false;
+        if self.accept_trial(nlp).is_err() {
+            return false;
+        }
+        self.info.tag = 'R';
+        self.wd.shortened = 0;
+        true
     }
 
     /// Move a bound outward when a slack becomes numerically zero (IPOPT `slack_move`).

@@ -396,7 +396,9 @@ pub(crate) fn apply_guess(nlp: &mut OcpNlp, problem: &Problem, guess: &Guess) ->
     nlp_ipm::NlpProblem::constraints(nlp, &x0, &mut g);
     for pl in &lay.phases {
         for j in 0..pl.nq {
-            x0[pl.integrals + j] = -g[pl.integral_rows + j] / nlp.nominal[pl.integrals + j];
+            // The scaled row is q̂ − (quadrature of L) / nominal(q): its
+            // value at q̂ = 0 is minus the scaled integral.
+            x0[pl.integrals + j] = -g[pl.integral_rows + j];
         }
     }
     nlp.set_starting_point(x0)?;

@@ -27,8 +27,9 @@
 //!
 //! Every NLP variable is (physical value) / nominal; ẋ uses nominal(x) /
 //! nominal(T). Defect rows of state i are divided by nominal(xᵢ), path,
-//! residual and event rows by their given nominals (default 1); bounds are
-//! scaled alike. [`OcpNlp::unscale`] maps back.
+//! residual and event rows by their given nominals (default 1), an
+//! integral's variable and its defining row by the integral's nominal
+//! (default 1); bounds are scaled alike. [`OcpNlp::unscale`] maps back.
 //!
 //! # Derivatives
 //!
@@ -335,6 +336,9 @@ impl OcpNlp {
                 xl[var] = t.lower / t.nominal;
                 xu[var] = t.upper / t.nominal;
             }
+            for (j, v) in ph.integral_nominals().into_iter().enumerate() {
+                nominal[pl.integrals + j] = v;
+            }
         }
         for (i, v) in problem.parameters.iter().enumerate() {
             nominal[par_off + i] = v.nominal;
@@ -472,8 +476,8 @@ impl OcpNlp {
             }
             pl.rows_per_point = rpp;
             pl.integral_rows = row;
-            for _ in 0..pl.nq {
-                push_row(1.0, 0.0, 0.0, &mut row);
+            for v in ph.integral_nominals() {
+                push_row(1.0 / v, 0.0, 0.0, &mut row);
             }
             pl.rows = (start, row);
         }
@@ -565,7 +569,10 @@ impl OcpNlp {
                 for (ci, c) in ph.integrands.iter().enumerate() {
                     let w = disc.quadrature[p];
                     let uses = (0..c.num_outputs)
-                        .map(|i| (i as u32, (pl.integral_rows + q + i) as u32, -w))
+                        .map(|i| {
+                            let r = pl.integral_rows + q + i;
+                            (i as u32, r as u32, -w * row_scale[r])
+                        })
                         .collect();
                     evals.push(mk(integ_funcs[pi][ci], Role::Integrand(ci), uses));
                     q += c.num_outputs;

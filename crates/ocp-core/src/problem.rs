@@ -292,6 +292,8 @@ pub struct Phase {
     pub(crate) dynamics: Option<DynamicsSpec>,
     pub(crate) path: Vec<PathSpec>,
     pub(crate) integrands: Vec<NamedSpec>,
+    /// Per integrand: the nominal magnitude of each of its integrals (empty: 1).
+    pub(crate) integrand_nominals: Vec<Vec<f64>>,
     pub(crate) outputs: Vec<NamedSpec>,
 }
 
@@ -324,6 +326,7 @@ impl Phase {
             dynamics: None,
             path: vec![],
             integrands: vec![],
+            integrand_nominals: vec![],
             outputs: vec![],
         }
     }
@@ -450,7 +453,39 @@ impl Phase {
             factory: fac,
             num_outputs: n,
         });
+        self.integrand_nominals.push(vec![]);
         first
+    }
+    /// Like [`Phase::add_integrand`], with the nominal magnitude of each
+    /// integral (in the integral's own units, e.g. N² m² s for ∫τ² dt): the
+    /// integral variable is divided by it and so is its defining row, as the
+    /// states and their defects are by the states' nominals. An integral
+    /// whose value is far from 1 without a nominal makes the NLP badly
+    /// scaled (large steps in the integral variable, long backtracking).
+    pub fn add_scaled_integrand<F: PhaseFunction>(
+        &mut self,
+        names: &[&str],
+        f: F,
+        nominal: Vec<f64>,
+    ) -> usize {
+        let first = self.add_integrand(names, f);
+        *self.integrand_nominals.last_mut().expect("just pushed") = nominal;
+        first
+    }
+    /// The nominal magnitude of each integral, in the order of
+    /// [`Phase::num_integrals`].
+    pub fn integral_nominals(&self) -> Vec<f64> {
+        self.integrands
+            .iter()
+            .zip(&self.integrand_nominals)
+            .flat_map(|(s, nom)| {
+                if nom.is_empty() {
+                    vec![1.0; s.num_outputs]
+                } else {
+                    nom.clone()
+                }
+            })
+            .collect()
     }
     /// Output quantities evaluated on the solution grid and exported.
     pub fn add_output<F: PhaseFunction>(&mut self, names: &[&str], f: F) -> &mut Self {
@@ -578,6 +613,15 @@ impl Phase {
                 )?;
                 for &s in &c.nominal {
                     check_nominal(&loc, &f, s)?;
+                }
+            }
+        }
+        for (s, nom) in self.integrands.iter().zip(&self.integrand_nominals) {
+            if !nom.is_empty() {
+                let f = format!("integrand '{}'", s.names.join(", "));
+                check_len(&loc, &format!("{f} nominal"), s.num_outputs, nom.len())?;
+                for &v in nom {
+                    check_nominal(&loc, &f, v)?;
                 }
             }
         }

@@ -616,12 +616,15 @@ pub fn add_contact_phase(
             vec![0.1],
         );
     }
-    ph.add_integrand(
+    // Nominals from those of τ (50 N m), the angular rates (2 rad/s) and the
+    // duration (1 s): ∫τ² dt ~ 2500 N² m² s, ∫τ ω dt ~ 100 J.
+    ph.add_scaled_integrand(
         &["effort", "shoulder_work"],
         EffortAndPower {
             ctx: ctx.clone(),
             layout: layout.clone(),
         },
+        vec![2500.0, 100.0],
     );
     ph.add_output(
         &OUTPUT_NAMES,
