@@ -28,6 +28,9 @@ use std::sync::Arc;
 pub const EFFORT_INTEGRAL: usize = 0;
 /// Index of the actuator-work integral `∫(B u)·q̇ dt` of every phase.
 pub const WORK_INTEGRAL: usize = 1;
+/// Index of the acceleration integral `∫Σα² dt` of a phase with
+/// `PhaseStyle::acceleration_weight > 0` (absent otherwise).
+pub const ACCELERATION_INTEGRAL: usize = 2;
 
 fn nan_fill<D: DualNum<Primitive = f64> + Copy>(out: &mut [D]) {
     for o in out {
@@ -52,6 +55,34 @@ impl<M: GaitModel> PhaseFunction for StanceDyn<M> {
                 out[self.r..].copy_from_slice(&al);
             }
             Err(_) => nan_fill(out),
+        }
+    }
+}
+
+/// `Σα²` of the reduced accelerations (the acceleration regularisation).
+struct AccelerationSquared<M>(StanceDyn<M>);
+impl<M: GaitModel> PhaseFunction for AccelerationSquared<M> {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
+        let (th, om) = a.x.split_at(self.0.r);
+        out[0] = match stance_dynamics(self.0.model.as_ref(), self.0.c, th, om, a.u) {
+            Ok((al, _)) => al.iter().fold(D::zero(), |s, v| s + *v * *v),
+            Err(_) => D::from(f64::NAN),
+        };
+    }
+}
+
+/// Joint-limit rows `θ[a] − θ[b]`.
+struct AngleDifferences(Vec<(usize, usize)>);
+impl PhaseFunction for AngleDifferences {
+    fn num_outputs(&self) -> usize {
+        self.0.len()
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
+        for (o, &(i, j)) in out.iter_mut().zip(&self.0) {
+            *o = a.x[i] - a.x[j];
         }
     }
 }
@@ -259,6 +290,8 @@ struct Objective<M> {
     r: usize,
     goal: Goal,
     prescribed_advance: Option<f64>,
+    /// Per phase: the acceleration weight (0: no acceleration integral).
+    acceleration_weights: Vec<f64>,
 }
 impl<M: GaitModel> BoundaryFunction for Objective<M> {
     fn num_outputs(&self) -> usize {
@@ -268,11 +301,17 @@ impl<M: GaitModel> BoundaryFunction for Objective<M> {
         out[0] = match self.goal {
             Goal::Feasibility => D::zero(),
             Goal::Effort { weight, divide_by } => {
-                let e = a
-                    .integrals
-                    .iter()
-                    .fold(D::zero(), |s, q| s + q[EFFORT_INTEGRAL])
-                    * weight;
+                let e = a.integrals.iter().zip(&self.acceleration_weights).fold(
+                    D::zero(),
+                    |s, (q, &w)| {
+                        let reg = if w > 0.0 {
+                            q[ACCELERATION_INTEGRAL] * w
+                        } else {
+                            D::zero()
+                        };
+                        s + q[EFFORT_INTEGRAL] + reg
+                    },
+                ) * weight;
                 match divide_by {
                     Normalization::None => e,
                     Normalization::Duration => {
@@ -317,8 +356,13 @@ impl<M: GaitModel> GaitProblem<M> {
         let total_upper: f64 = style.phases.iter().map(|p| p.duration.upper).sum();
         for (i, ps) in style.phases.iter().enumerate() {
             let mut ph = Phase::new(ps.name.clone(), Mesh::uniform(ps.intervals)?);
-            for name in &names[2..] {
-                ph.add_state(Variable::new(name.clone()).bounds(-ps.angle_bound, ps.angle_bound));
+            for (k, name) in names[2..].iter().enumerate() {
+                let (lo, up) = res.coordinate_bounds[i]
+                    .iter()
+                    .rev()
+                    .find(|b| b.0 == k)
+                    .map_or((-ps.angle_bound, ps.angle_bound), |b| (b.1, b.2));
+                ph.add_state(Variable::new(name.clone()).bounds(lo, up));
             }
             for name in &names[2..] {
                 ph.add_state(
@@ -364,6 +408,18 @@ impl<M: GaitModel> GaitProblem<M> {
                     windows.clone(),
                 );
             }
+            let limits = &res.joint_limits[i];
+            if !limits.is_empty() {
+                ph.add_path_constraint(
+                    format!(
+                        "joint limits {:?}",
+                        limits.iter().map(|l| &l.0).collect::<Vec<_>>()
+                    ),
+                    AngleDifferences(limits.iter().map(|l| (l.1, l.2)).collect()),
+                    limits.iter().map(|l| l.3).collect(),
+                    limits.iter().map(|l| l.4).collect(),
+                );
+            }
             ph.add_integrand(
                 &["effort", "actuator work"],
                 EffortAndPower {
@@ -372,6 +428,16 @@ impl<M: GaitModel> GaitProblem<M> {
                     r,
                 },
             );
+            if ps.acceleration_weight > 0.0 {
+                ph.add_integrand(
+                    &["acceleration squared"],
+                    AccelerationSquared(StanceDyn {
+                        model: model.clone(),
+                        c,
+                        r,
+                    }),
+                );
+            }
             pb.add_phase(ph);
         }
         let mut strike_events = vec![];
@@ -457,6 +523,7 @@ impl<M: GaitModel> GaitProblem<M> {
                 r,
                 goal: style.goal,
                 prescribed_advance: style.step.length,
+                acceleration_weights: style.phases.iter().map(|p| p.acceleration_weight).collect(),
             },
         );
         pb.validate()?;

@@ -114,6 +114,33 @@ pub fn parse_args(
     Ok(a)
 }
 
+/// Remove a model's string option `--flag VALUE` from `args` (before
+/// [`parse_args`]) and return its value, `default` when absent. The value
+/// must be one of `choices`; errors name the flag and the bad value.
+pub fn take_choice(
+    args: &mut Vec<String>,
+    flag: &str,
+    choices: &[&str],
+    default: &str,
+) -> Result<String, String> {
+    let opt = format!("--{flag}");
+    let Some(i) = args.iter().position(|a| *a == opt) else {
+        return Ok(default.to_string());
+    };
+    if i + 1 >= args.len() {
+        return Err(format!("{opt} needs a value ({})", choices.join("|")));
+    }
+    let v = args.remove(i + 1);
+    args.remove(i);
+    if !choices.contains(&v.as_str()) {
+        return Err(format!("{opt} {v}: expected {}", choices.join(" or ")));
+    }
+    if args.contains(&opt) {
+        return Err(format!("{opt} given twice"));
+    }
+    Ok(v)
+}
+
 /// The one-line JSON record of a solved gait.
 pub fn json_line(model: &str, s: &GaitSolution, a: &GaitArgs) -> String {
     let num = |v: f64| {
@@ -199,5 +226,19 @@ mod tests {
         let e = parse_args(&args(&["--speed", "fast"]), 40, &[], &[]).unwrap_err();
         assert!(e.contains("--speed fast"));
         assert!(parse_args(&args(&["--bogus"]), 40, &[], &[]).is_err());
+    }
+
+    #[test]
+    fn takes_a_string_choice() {
+        let mut a = args(&["--nodes", "20", "--statement", "isb21"]);
+        let v = take_choice(&mut a, "statement", &["kelly", "isb21"], "kelly").unwrap();
+        assert_eq!((v.as_str(), a.len()), ("isb21", 2));
+        let v = take_choice(&mut a, "statement", &["kelly", "isb21"], "kelly").unwrap();
+        assert_eq!(v, "kelly");
+        let mut b = args(&["--statement", "paper"]);
+        let e = take_choice(&mut b, "statement", &["kelly", "isb21"], "kelly").unwrap_err();
+        assert!(e.contains("--statement paper"));
+        let mut c = args(&["--statement"]);
+        assert!(take_choice(&mut c, "statement", &["kelly"], "kelly").is_err());
     }
 }

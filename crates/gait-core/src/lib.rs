@@ -41,7 +41,7 @@ pub mod stages;
 pub mod stance;
 pub mod style;
 
-pub use build::{EFFORT_INTEGRAL, GaitProblem, WORK_INTEGRAL};
+pub use build::{ACCELERATION_INTEGRAL, EFFORT_INTEGRAL, GaitProblem, WORK_INTEGRAL};
 pub use checks::GaitChecks;
 pub use error::{GaitError, Result};
 pub use metrics::{GaitMetrics, GaitSolution, PhaseMetrics, StrikeMetrics};
@@ -49,6 +49,6 @@ pub use model::{GaitModel, PlanarGait};
 pub use stability::{FloquetReport, ReturnMapOptions};
 pub use stages::{StageReport, Staged, solve_stages};
 pub use style::{
-    Clearance, DurationBounds, GaitStyle, Goal, Normalization, PhaseStyle, Relabel, StepParameters,
-    Strike,
+    Clearance, CoordinateBound, DurationBounds, GaitStyle, Goal, JointLimit, Normalization,
+    PhaseStyle, Relabel, StepParameters, Strike,
 };

@@ -81,11 +81,12 @@ pub trait GaitModel: Send + Sync + 'static {
 }
 
 /// An actuator of a [`PlanarGait`]: a joint moment `u` on `child` by
-/// `parent` (CCW positive, reaction on the parent), in N m.
+/// `parent` (CCW positive, reaction on the parent; `None`: by the ground,
+/// no reaction on the model), in N m.
 #[derive(Clone, Debug, PartialEq)]
 struct JointActuator {
     name: String,
-    parent: BodyId,
+    parent: Option<BodyId>,
     child: BodyId,
 }
 
@@ -165,8 +166,19 @@ impl PlanarGait {
         self.model.joint_moment_map(parent, child)?;
         self.actuators.push(JointActuator {
             name: name.to_string(),
-            parent,
+            parent: Some(parent),
             child,
+        });
+        Ok(self)
+    }
+    /// Add a moment actuator on `body` by the ground (e.g. an ankle torque
+    /// at a point foot): generalized force `u` on the body's angle only.
+    pub fn with_ground_actuator(mut self, name: &str, body: BodyId) -> Result<Self> {
+        self.model.angle_coordinate(body)?;
+        self.actuators.push(JointActuator {
+            name: name.to_string(),
+            parent: None,
+            child: body,
         });
         Ok(self)
     }
@@ -235,7 +247,10 @@ impl GaitModel for PlanarGait {
             return Err(invalid("u.len()", u.len() as f64, "one value per actuator"));
         }
         for (a, &ui) in self.actuators.iter().zip(u) {
-            self.model.add_joint_moment(a.parent, a.child, ui, out)?;
+            match a.parent {
+                Some(p) => self.model.add_joint_moment(p, a.child, ui, out)?,
+                None => out[self.model.angle_coordinate(a.child)?] += ui,
+            }
         }
         Ok(())
     }

@@ -67,6 +67,47 @@ pub struct PhaseStyle {
     /// Bounds on every actuator input `|u| ≤ actuator_bound` (N m); 0 fixes
     /// every input at zero (a passive model).
     pub actuator_bound: f64,
+    /// Per-coordinate angle bounds replacing `angle_bound` for the named
+    /// reduced coordinates (default: none).
+    pub coordinate_bounds: Vec<CoordinateBound>,
+    /// Linear limits on angle differences, e.g. no knee hyperextension
+    /// (default: none).
+    pub joint_limits: Vec<JointLimit>,
+    /// Weight `w` of the regularisation `w ∫ Σ α² dt` of the reduced
+    /// accelerations `α = θ̈` \[1/s³\] added to an `Effort` goal (before its
+    /// normalisation); 0 (default) adds nothing.
+    pub acceleration_weight: f64,
+}
+
+/// Bounds `lower ≤ θ ≤ upper` \[rad\] on the reduced coordinate named
+/// `coordinate` (one of the model's `coordinate_names()[2..]`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct CoordinateBound {
+    /// Coordinate name.
+    pub coordinate: String,
+    /// Lower bound \[rad\].
+    pub lower: f64,
+    /// Upper bound \[rad\].
+    pub upper: f64,
+}
+
+/// A path constraint `lower ≤ θ_plus − θ_minus ≤ upper` \[rad\] on two
+/// reduced coordinates (absolute angles: their difference is a joint
+/// angle), imposed at every collocation point.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct JointLimit {
+    /// Name, for outputs (e.g. "stance knee").
+    pub name: String,
+    /// Coordinate with sign +1.
+    pub plus: String,
+    /// Coordinate with sign −1.
+    pub minus: String,
+    /// Lower bound \[rad\] (may be −∞).
+    pub lower: f64,
+    /// Upper bound \[rad\] (may be +∞).
+    pub upper: f64,
 }
 
 impl Default for PhaseStyle {
@@ -84,6 +125,9 @@ impl Default for PhaseStyle {
             angle_bound: std::f64::consts::FRAC_PI_2,
             rate_bound: 20.0,
             actuator_bound: 200.0,
+            coordinate_bounds: vec![],
+            joint_limits: vec![],
+            acceleration_weight: 0.0,
         }
     }
 }
@@ -193,6 +237,10 @@ pub(crate) struct Resolved {
     /// Permutation of the reduced coordinates at the closure.
     pub reduced_perm: Vec<usize>,
     pub clearances: Vec<Vec<ResolvedClearance>>,
+    /// Per phase: (reduced index, lower, upper) angle bounds.
+    pub coordinate_bounds: Vec<Vec<(usize, f64, f64)>>,
+    /// Per phase: (name, plus index, minus index, lower, upper), reduced.
+    pub joint_limits: Vec<Vec<(String, usize, usize, f64, f64)>>,
 }
 
 fn check_pos(field: String, v: f64) -> Result<()> {
@@ -201,6 +249,65 @@ fn check_pos(field: String, v: f64) -> Result<()> {
     } else {
         Err(invalid(field, v, "finite and > 0"))
     }
+}
+
+type AngleRows = (
+    Vec<(usize, f64, f64)>,
+    Vec<(String, usize, usize, f64, f64)>,
+);
+
+/// Resolve a phase's coordinate bounds, joint limits and acceleration
+/// weight against the model's reduced coordinate names.
+fn resolve_angles<M: GaitModel>(
+    model: &M,
+    p: &PhaseStyle,
+    f: &dyn Fn(&str) -> String,
+) -> Result<AngleRows> {
+    let names = model.coordinate_names();
+    let index = |field: String, name: &str| -> Result<usize> {
+        names[2..]
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| GaitError::UnknownName {
+                field,
+                name: name.into(),
+                reason: format!("the reduced coordinates are {:?}", &names[2..]),
+            })
+    };
+    let ordered = |field: String, lo: f64, up: f64| -> Result<()> {
+        if lo.is_nan() || up.is_nan() || lo > up {
+            return Err(invalid(field, up, "upper >= lower, not NaN"));
+        }
+        Ok(())
+    };
+    let mut cb = vec![];
+    for (k, b) in p.coordinate_bounds.iter().enumerate() {
+        let i = index(
+            f(&format!("coordinate_bounds[{k}].coordinate")),
+            &b.coordinate,
+        )?;
+        ordered(
+            f(&format!("coordinate_bounds[{k}].upper")),
+            b.lower,
+            b.upper,
+        )?;
+        cb.push((i, b.lower, b.upper));
+    }
+    let mut jl = vec![];
+    for (k, l) in p.joint_limits.iter().enumerate() {
+        let a = index(f(&format!("joint_limits[{k}].plus")), &l.plus)?;
+        let b = index(f(&format!("joint_limits[{k}].minus")), &l.minus)?;
+        ordered(f(&format!("joint_limits[{k}].upper")), l.lower, l.upper)?;
+        jl.push((l.name.clone(), a, b, l.lower, l.upper));
+    }
+    if !(p.acceleration_weight.is_finite() && p.acceleration_weight >= 0.0) {
+        return Err(invalid(
+            f("acceleration_weight"),
+            p.acceleration_weight,
+            "finite and >= 0",
+        ));
+    }
+    Ok((cb, jl))
 }
 
 impl GaitStyle {
@@ -242,6 +349,7 @@ impl GaitStyle {
         };
         let mut stance = vec![];
         let mut clearances = vec![];
+        let (mut coordinate_bounds, mut joint_limits) = (vec![], vec![]);
         for (i, p) in self.phases.iter().enumerate() {
             let f = |s: &str| format!("phases[{i}].{s}");
             stance.push(contact(f("stance"), &p.stance)?);
@@ -290,6 +398,9 @@ impl GaitStyle {
                 cl.push((ci, c.min_height, c.windows.clone()));
             }
             clearances.push(cl);
+            let (cb, jl) = resolve_angles(model, p, &f)?;
+            coordinate_bounds.push(cb);
+            joint_limits.push(jl);
         }
         let mut new_contact = vec![];
         for (i, s) in self.strikes.iter().enumerate() {
@@ -383,6 +494,8 @@ impl GaitStyle {
             new_contact,
             reduced_perm,
             clearances,
+            coordinate_bounds,
+            joint_limits,
         })
     }
 }

@@ -1,0 +1,252 @@
+//! The five-link planar biped of Kelly, "An Introduction to Trajectory
+//! Optimization: How to Do Your Own Direct Collocation", SIAM Review 59(4),
+//! 2017, on gait-core.
+//!
+//! `cargo run --release --example five_link_biped -- [--statement kelly|isb21]
+//! [--nodes N] [--transcription trapezoidal|hermite-simpson] [--step-length L]
+//! [--speed V] [--json] [--print-level P] [--out DIR]`
+//! (the command line and JSON line of `gait_core::cli`, plus `--statement`;
+//! `--step-length` and `--speed` override the statement's step length and
+//! its duration `T = L / V`).
+//!
+//! **Model** (Kelly 2017, App. E.2, Table 4; the RABBIT robot): stance tibia,
+//! stance femur, torso, swing femur, swing tibia; masses 3.2, 6.8, 20, 6.8,
+//! 3.2 kg; inertias about the CoM 0.93, 1.08, 2.22 kg m²; lengths tibia and
+//! femur 0.4 m, torso 0.625 m; CoM 0.128 m from the knee (tibia), 0.163 m
+//! from the hip (femur), 0.2 m from the hip (torso); g = 9.81 m/s²; point
+//! feet. Coordinates `(x, y, q1..q5)`: absolute segment angles from the
+//! upward vertical, CCW positive, all zero when standing straight, with
+//! walking in +x (the paper's App. F convention). Actuators: a joint moment
+//! on each link by the previous one in the chain stance tibia → stance
+//! femur → torso → swing femur → swing tibia (knees, hips), and with
+//! `isb21` the stance ankle (on the stance tibia by the ground).
+//! Heel strike: perfectly inelastic impact of the swing foot, release of
+//! the stance foot, leg swap (App. F.3); gait-core carries the impulse,
+//! requires `Λ_n ≥ 0`, the swing foot falling before the strike and the
+//! released foot rising after it.
+//!
+//! **`--statement kelly`** (default), Kelly 2017 §7 and App. F, with the
+//! paper's companion code (OptimTraj `demo/fiveLinkBiped`) for its numbers:
+//! step duration T = 0.7 s and step length D = 0.5 m, both fixed (§7: "we
+//! prescribe the duration of a single step and then have an equality
+//! constraint on the step length"); cost `∫ Σ uᵢ² dt` over the four joint
+//! torques (the stance ankle is passive, App. F); `|qᵢ| ≤ π/2`,
+//! `|q̇ᵢ| ≤ 10 rad/s`, `|uᵢ| ≤ 100 N m`; no knee hyperextension
+//! `q1 − q2 ≤ 0`, `q5 − q4 ≤ 0`. Our choice, not in the paper: the swing
+//! foot stays above the ground inside the step (`y ≥ 0` for τ ∈ (0, 1));
+//! the optimum does not touch it (see `docs/studies/five-link-biped.md`).
+//!
+//! **`--statement isb21`**, the ISB 2021 workshop's formulation (Van Wouwe,
+//! Falisse, Serrancoli, `antoinefalisse/ISB21-workshop`, `Python/main.py`):
+//! five torques including the stance ankle; stride 0.5 m in 0.8 s, fixed;
+//! cost `∫ Σ Tᵢ² dt + 0.1 ∫ Σ q̈ᵢ² dt`; `|qᵢ| ≤ π/2` but the torso
+//! `|q3| ≤ π/3`; knees `−π ≤ q1 − q2 ≤ 0`, `−π ≤ q5 − q4 ≤ 0`; swing foot
+//! `y ≥ −1e-4 m`; no rate or torque bounds (ours, 100 rad/s and 1000 N m,
+//! are inactive).
+
+use gaitopt::autodiff_dyn::planar::PlanarModel;
+use gaitopt::gait_core::*;
+use gaitopt::ocp_core::{SolveOptions, TranscriptionKind};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, PI};
+use std::sync::Arc;
+
+/// Which problem statement.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Statement {
+    /// Kelly (2017) as the paper states it.
+    Kelly,
+    /// The ISB 2021 workshop's CasADi formulation.
+    Isb21,
+}
+
+impl Statement {
+    /// The statement's (step length \[m\], step duration \[s\]).
+    pub fn step(self) -> (f64, f64) {
+        match self {
+            Statement::Kelly => (0.5, 0.7),
+            Statement::Isb21 => (0.5, 0.8),
+        }
+    }
+}
+
+/// Coordinate names: the paper's q1 (stance tibia) … q5 (swing tibia).
+pub const NAMES: [&str; 7] = ["x", "y", "q1", "q2", "q3", "q4", "q5"];
+
+/// The biped of Kelly's Table 4, with a stance-ankle actuator if `ankle`.
+pub fn biped_model(ankle: bool) -> Result<PlanarGait> {
+    let (mt, mf, mb) = (3.2, 6.8, 20.0); // tibia, femur, torso [kg]
+    let (it, if_, ib) = (0.93, 1.08, 2.22); // about the CoM [kg m²]
+    let (lt, lf, lb) = (0.4, 0.4, 0.625); // lengths [m]
+    let (dt, df, db) = (0.128, 0.163, 0.2); // CoM to knee, hip, hip [m]
+    let (knee_t, foot_t) = ([0.0, dt], [0.0, dt - lt]); // tibia points from its CoM
+    let (hip_f, knee_f) = ([0.0, df], [0.0, df - lf]); // femur points from its CoM
+    let (hip_b, head_b) = ([0.0, -db], [0.0, lb - db]); // torso points from its CoM
+    let mut pm = PlanarModel::new();
+    pm.set_gravity([0.0, -9.81])?;
+    let tibia1 = pm.add_base_body(mt, it)?;
+    let femur1 = pm.add_body_jointed(tibia1, knee_t, knee_f, mf, if_)?;
+    let torso = pm.add_body_jointed(femur1, hip_f, hip_b, mb, ib)?;
+    let femur2 = pm.add_body_jointed(torso, hip_b, hip_f, mf, if_)?;
+    let tibia2 = pm.add_body_jointed(femur2, knee_f, knee_t, mt, it)?;
+    let (foot1, foot2) = (pm.add_point(tibia1, foot_t)?, pm.add_point(tibia2, foot_t)?);
+    let (knee1, knee2) = (pm.add_point(tibia1, knee_t)?, pm.add_point(tibia2, knee_t)?);
+    let (hip, head) = (pm.add_point(torso, hip_b)?, pm.add_point(torso, head_b)?);
+    let mut g = PlanarGait::new(pm)?
+        .with_coordinate_names(&NAMES)?
+        .with_contact("foot 1", foot1)?
+        .with_contact("foot 2", foot2)?;
+    for (a, b) in [
+        (foot1, knee1),
+        (knee1, hip),
+        (hip, head),
+        (hip, knee2),
+        (knee2, foot2),
+    ] {
+        g = g.with_segment(a, b)?;
+    }
+    if ankle {
+        g = g.with_ground_actuator("stance ankle", tibia1)?;
+    }
+    g.with_joint_actuator("stance knee", tibia1, femur1)?
+        .with_joint_actuator("stance hip", femur1, torso)?
+        .with_joint_actuator("swing hip", torso, femur2)?
+        .with_joint_actuator("swing knee", femur2, tibia2)
+}
+
+/// The gait style of `statement` on `nodes` intervals, step length `length`
+/// \[m\] in the fixed duration `duration` \[s\].
+pub fn biped_style(statement: Statement, length: f64, duration: f64, nodes: usize) -> GaitStyle {
+    let kelly = statement == Statement::Kelly;
+    let knee = |name: &str, plus: &str, minus: &str| JointLimit {
+        name: name.into(),
+        plus: plus.into(),
+        minus: minus.into(),
+        lower: if kelly { f64::NEG_INFINITY } else { -PI },
+        upper: 0.0,
+    };
+    let clearance = Clearance {
+        contact: "foot 2".into(),
+        min_height: if kelly { 0.0 } else { -1e-4 },
+        windows: if kelly {
+            Clearance::default().windows
+        } else {
+            vec![(0.0, 1.0)]
+        },
+    };
+    let torso = CoordinateBound {
+        coordinate: "q3".into(),
+        lower: -FRAC_PI_3,
+        upper: FRAC_PI_3,
+    };
+    GaitStyle {
+        name: format!("five-link biped, {statement:?} statement"),
+        phases: vec![PhaseStyle {
+            stance: "foot 1".into(),
+            intervals: nodes,
+            duration: DurationBounds {
+                lower: duration,
+                upper: duration,
+            },
+            clearances: vec![clearance],
+            angle_bound: FRAC_PI_2,
+            rate_bound: if kelly { 10.0 } else { 100.0 },
+            actuator_bound: if kelly { 100.0 } else { 1000.0 },
+            coordinate_bounds: if kelly { vec![] } else { vec![torso] },
+            joint_limits: vec![
+                knee("stance knee", "q1", "q2"),
+                knee("swing knee", "q5", "q4"),
+            ],
+            acceleration_weight: if kelly { 0.0 } else { 0.1 },
+            ..Default::default()
+        }],
+        strikes: vec![Strike {
+            new_contact: "foot 2".into(),
+            friction: None,
+        }],
+        relabel: Relabel {
+            coordinates: vec![0, 1, 6, 5, 4, 3, 2], // swap_permutation of both legs
+            contact_pairs: vec![("foot 1".into(), "foot 2".into())],
+        },
+        step: StepParameters {
+            length: Some(length),
+            ..Default::default()
+        },
+        goal: Goal::Effort {
+            weight: 1.0,
+            divide_by: Normalization::None,
+        },
+    }
+}
+
+/// Build and solve from a guess linear in time between a toe-off pose
+/// (straight-ish legs spanning `length`, knees bent 0.2 rad, upright torso)
+/// and its leg swap.
+pub fn solve(
+    statement: Statement,
+    length: f64,
+    duration: f64,
+    nodes: usize,
+    opts: &SolveOptions,
+) -> Result<(GaitProblem<PlanarGait>, GaitSolution)> {
+    let model = biped_model(statement == Statement::Isb21)?;
+    let gp = GaitProblem::new(
+        Arc::new(model),
+        biped_style(statement, length, duration, nodes),
+    )?;
+    let f = (0.5 * length / 0.8).asin();
+    let start = vec![f - 0.1, f + 0.1, 0.0, -f + 0.1, -f - 0.1];
+    let end: Vec<f64> = start.iter().rev().copied().collect();
+    let sol = gp.solve(&gp.linear_guess(&[start], &[end], &[duration])?, opts)?;
+    Ok((gp, sol))
+}
+
+/// Solver options of the example: IPOPT defaults with tol 1e-10.
+pub fn options(transcription: TranscriptionKind) -> SolveOptions {
+    let mut opts = SolveOptions {
+        transcription,
+        ..Default::default()
+    };
+    opts.nlp.tol = 1e-10;
+    opts.nlp.max_iter = 1000;
+    opts
+}
+
+#[allow(dead_code)]
+fn main() {
+    let mut argv: Vec<String> = std::env::args().skip(1).collect();
+    let parsed = cli::take_choice(&mut argv, "statement", &["kelly", "isb21"], "kelly")
+        .and_then(|s| Ok((s, cli::parse_args(&argv, 40, &[], &[])?)));
+    let (statement, a) = parsed.unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2)
+    });
+    let st = if statement == "kelly" {
+        Statement::Kelly
+    } else {
+        Statement::Isb21
+    };
+    let (l0, t0) = st.step();
+    let length = a.step_length.unwrap_or(l0);
+    let duration = a.speed.map_or(t0, |v| length / v);
+    if !(length > 0.0 && duration > 0.0) {
+        eprintln!("--step-length {length} / --speed: need a positive step length and speed");
+        std::process::exit(2)
+    }
+    let mut opts = options(a.transcription);
+    opts.nlp.print_level = a.print_level;
+    let run = || -> Result<()> {
+        let (gp, s) = solve(st, length, duration, a.nodes, &opts)?;
+        if let Some(dir) = &a.out {
+            gp.write_outputs(&s, dir)?;
+        }
+        match a.json {
+            true => println!("{}", cli::json_line("five_link_biped", &s, &a)),
+            false => print!("{}", cli::summary(&s)),
+        }
+        Ok(())
+    };
+    if let Err(e) = run() {
+        eprintln!("error: {e}");
+        std::process::exit(1)
+    }
+}
