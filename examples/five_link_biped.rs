@@ -25,16 +25,23 @@
 //! requires `Λ_n ≥ 0`, the swing foot falling before the strike and the
 //! released foot rising after it.
 //!
-//! **`--statement kelly`** (default), Kelly 2017 §7 and App. F, with the
-//! paper's companion code (OptimTraj `demo/fiveLinkBiped`) for its numbers:
-//! step duration T = 0.7 s and step length D = 0.5 m, both fixed (§7: "we
-//! prescribe the duration of a single step and then have an equality
-//! constraint on the step length"); cost `∫ Σ uᵢ² dt` over the four joint
-//! torques (the stance ankle is passive, App. F); `|qᵢ| ≤ π/2`,
-//! `|q̇ᵢ| ≤ 10 rad/s`, `|uᵢ| ≤ 100 N m`; no knee hyperextension
-//! `q1 − q2 ≤ 0`, `q5 − q4 ≤ 0`. Our choice, not in the paper: the swing
-//! foot stays above the ground inside the step (`y ≥ 0` for τ ∈ (0, 1));
-//! the optimum does not touch it (see `docs/studies/five-link-biped.md`).
+//! **`--statement kelly`** (default): the paper's walking problem. The
+//! paper itself could not be opened where this was written; its numbers
+//! are taken from its companion code by the same author (OptimTraj
+//! `demo/fiveLinkBiped`: `MAIN.m`, `stepConstraint.m`, `pathConstraint.m`)
+//! and from the paper's text as the ISB21 script quotes it (Table 4,
+//! App. E.2, p. 897; heel strike, App. F.3, p. 899):
+//! step duration T = 0.7 s and step length D = 0.5 m (swing foot at
+//! (D, 0) at the strike), both fixed ("prescribe the duration of a single
+//! step and then have an equality constraint on the step length"); cost
+//! `∫ Σ uᵢ² dt` over the four joint torques (`MAIN.m` fixes the stance
+//! ankle torque at 0); `|qᵢ| ≤ π/2`, `|q̇ᵢ| ≤ 10 rad/s`, `|uᵢ| ≤ 100 N m`;
+//! no knee hyperextension `q1 − q2 ≤ 0`, `q5 − q4 ≤ 0`; swing foot rising
+//! at toe-off and falling at heel strike. Our choices: the torso CoM 0.2 m
+//! from the hip as Table 4 states (the companion code puts it 0.2 m below
+//! the shoulders, J = 469.65 instead of 390.79); the swing foot above the
+//! ground inside the step (`y ≥ 0` for τ ∈ (0, 1)), inactive at the
+//! optimum (see `docs/studies/five-link-biped.md`).
 //!
 //! **`--statement isb21`**, the ISB 2021 workshop's formulation (Van Wouwe,
 //! Falisse, Serrancoli, `antoinefalisse/ISB21-workshop`, `Python/main.py`):
