@@ -233,12 +233,14 @@ fn main() {
         Statement::Isb21
     };
     let (l0, t0) = st.step();
+    for (flag, v) in [("--step-length", a.step_length), ("--speed", a.speed)] {
+        if let Some(v) = v.filter(|&v| v <= 0.0) {
+            eprintln!("{flag} {v}: expected > 0");
+            std::process::exit(2)
+        }
+    }
     let length = a.step_length.unwrap_or(l0);
     let duration = a.speed.map_or(t0, |v| length / v);
-    if !(length > 0.0 && duration > 0.0) {
-        eprintln!("--step-length {length} / --speed: need a positive step length and speed");
-        std::process::exit(2)
-    }
     let mut opts = options(a.transcription);
     opts.nlp.print_level = a.print_level;
     let run = || -> Result<()> {
