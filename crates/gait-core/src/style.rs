@@ -226,6 +226,10 @@ pub struct GaitStyle {
     pub goal: Goal,
 }
 
+/// A joint limit resolved: (name, plus index, minus index, lower, upper),
+/// indices into the reduced coordinates.
+pub(crate) type ResolvedLimit = (String, usize, usize, f64, f64);
+
 /// A clearance with its contact resolved: (contact, min height, τ windows).
 pub(crate) type ResolvedClearance = (usize, f64, Vec<(f64, f64)>);
 
@@ -240,7 +244,7 @@ pub(crate) struct Resolved {
     /// Per phase: (reduced index, lower, upper) angle bounds.
     pub coordinate_bounds: Vec<Vec<(usize, f64, f64)>>,
     /// Per phase: (name, plus index, minus index, lower, upper), reduced.
-    pub joint_limits: Vec<Vec<(String, usize, usize, f64, f64)>>,
+    pub joint_limits: Vec<Vec<ResolvedLimit>>,
 }
 
 fn check_pos(field: String, v: f64) -> Result<()> {
