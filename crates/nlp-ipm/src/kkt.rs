@@ -1,5 +1,6 @@
-//! The augmented (KKT) system and its sparse LDLᵀ factorization
-//! ([`MultifrontalLdl`]: threshold pivoting, delayed pivots).
+//! The augmented (KKT) system over a [`SymmetricIndefiniteSolver`] (by
+//! default the multifrontal LDLᵀ [`MultifrontalLdl`]: threshold pivoting,
+//! delayed pivots).
 //!
 //! Variable order `[x (n) | s (m_d) | y (m)]`; lower triangle stored with the
 //! full diagonal in the pattern, so that δ_w/δ_c never change it:
@@ -12,11 +13,12 @@
 //!
 //! `E_d` selects the inequality rows (slack k belongs to constraint
 //! `ineq[k]`). The AMD ordering and the symbolic analysis are computed once
-//! in [`Kkt::new`]; each [`Kkt::factor`] refills the values through a
-//! precomputed slot map and refactors numerically. The inertia is read from
-//! the pivots of D.
+//! in [`Kkt::new`]; [`Kkt::fill`] writes the values through a precomputed
+//! slot map and [`Kkt::factor`] refactors numerically and checks the inertia
+//! reported by the solver.
 
 use crate::ldl::MultifrontalLdl;
+use crate::linear_solver::SymmetricIndefiniteSolver;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SymbolicSparseColMat;
 use faer::sparse::linalg::amd;
@@ -34,13 +36,21 @@ pub(crate) enum FactorOutcome {
     TooFewNegative,
 }
 
+/// Pivot thresholds of the factorization: the initial u and its maximum.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PivotTolerance {
+    pub initial: f64,
+    pub max: f64,
+}
+
+/// The KKT matrix (pattern, ordering, values) and its factorization.
 pub(crate) struct Kkt {
     pub nw: usize,
     pub m: usize,
     pub dim: usize,
     /// Values of the permuted upper triangle (CSC order).
     vals: Vec<f64>,
-    ldl: MultifrontalLdl,
+    solver: Box<dyn SymmetricIndefiniteSolver>,
     hess_slot: Vec<usize>,
     jac_slot: Vec<usize>,
     slack_slot: Vec<usize>,
@@ -66,18 +76,40 @@ pub(crate) struct Kkt {
     pub n_solves: usize,
     /// Columns delayed to a parent front, summed over the factorizations.
     pub n_delayed: usize,
-    /// Largest pivot threshold reached by [`Kkt::increase_quality`].
-    pivot_tolerance_max: f64,
 }
 
 impl Kkt {
-    /// Build the pattern and the symbolic factorization.
+    /// Build the pattern and the symbolic analysis of the multifrontal LDLᵀ.
     pub fn new(
         n: usize,
         ineq: &[usize],
         m: usize,
         hess: &[(usize, usize)],
         jac: &[(usize, usize)],
+        pivot: PivotTolerance,
+    ) -> Result<Self, String> {
+        Self::with_solver(n, ineq, m, hess, jac, |dim, col_ptr, row_idx| {
+            let mut ldl = MultifrontalLdl::new(dim, col_ptr, row_idx)?;
+            ldl.pivot_tolerance = pivot.initial;
+            ldl.pivot_tolerance_max = pivot.max;
+            Ok(Box::new(ldl))
+        })
+    }
+
+    /// Build the pattern and the ordering, and hand the permuted upper
+    /// triangle (dimension, CSC column pointers, row indices) to `make`,
+    /// which returns the factorization to use.
+    pub fn with_solver(
+        n: usize,
+        ineq: &[usize],
+        m: usize,
+        hess: &[(usize, usize)],
+        jac: &[(usize, usize)],
+        make: impl FnOnce(
+            usize,
+            &[usize],
+            &[usize],
+        ) -> Result<Box<dyn SymmetricIndefiniteSolver>, String>,
     ) -> Result<Self, String> {
         let md = ineq.len();
         let nw = n + md;
@@ -150,13 +182,13 @@ impl Kkt {
         let nnz = row_idx.len();
         let row_of = row_idx.clone();
         let col_ptr_v = col_ptr.clone();
-        let ldl = MultifrontalLdl::new(dim, &col_ptr, &row_idx)?;
+        let solver = make(dim, &col_ptr, &row_idx)?;
         Ok(Self {
             nw,
             m,
             dim,
             vals: vec![0.0; nnz],
-            ldl,
+            solver,
             hess_slot,
             jac_slot,
             slack_slot,
@@ -174,7 +206,6 @@ impl Kkt {
             n_factorizations: 0,
             n_solves: 0,
             n_delayed: 0,
-            pivot_tolerance_max: 0.1,
         })
     }
 
@@ -208,18 +239,19 @@ impl Kkt {
         }
     }
 
-    /// Numeric factorization of the filled matrix (multifrontal LDLᵀ with
-    /// threshold pivoting) and the inertia check against (n_w, m, 0).
+    /// Numeric factorization of the filled matrix and the inertia check
+    /// against (n_w, m, 0).
     pub fn factor(&mut self) -> FactorOutcome {
         self.have_factor = false;
         self.n_factorizations += 1;
         if self.vals.iter().any(|v| !v.is_finite()) {
             return FactorOutcome::Singular;
         }
-        let inertia = self.ldl.factor(&self.vals);
-        self.n_delayed += self.ldl.delayed;
-        self.min_pivot = self.ldl.min_pivot;
-        self.max_pivot = self.ldl.max_pivot;
+        let inertia = self.solver.factor(&self.vals);
+        let stats = self.solver.stats();
+        self.n_delayed += stats.delayed;
+        self.min_pivot = stats.min_pivot;
+        self.max_pivot = stats.max_pivot;
         self.n_neg = inertia.negative;
         self.n_zero = inertia.zero;
         if inertia.zero > 0 {
@@ -234,22 +266,11 @@ impl Kkt {
         }
     }
 
-    /// Pivot thresholds: the initial u and its maximum.
-    pub fn set_pivot_tolerance(&mut self, u: f64, u_max: f64) {
-        self.ldl.pivot_tolerance = u;
-        self.pivot_tolerance_max = u_max;
-    }
-
-    /// Raise the pivot threshold u to min(u_max, u^0.75) for this and later
-    /// factorizations (IPOPT's `IncreaseQuality` of its MUMPS interface).
-    /// Returns false when u is at its maximum already.
+    /// A more accurate factorization from the next [`Kkt::factor`] on
+    /// (see [`SymmetricIndefiniteSolver::increase_quality`]). Returns false
+    /// when the solver is at its most accurate already.
     pub fn increase_quality(&mut self) -> bool {
-        let u = self.ldl.pivot_tolerance;
-        if u >= self.pivot_tolerance_max {
-            return false;
-        }
-        self.ldl.pivot_tolerance = u.powf(0.75).min(self.pivot_tolerance_max);
-        true
+        self.solver.increase_quality()
     }
 
     /// Solve in place with the current factor (rhs length `dim`).
@@ -258,7 +279,7 @@ impl Kkt {
         for (w, &o) in self.work.iter_mut().zip(&self.amd_fwd) {
             *w = rhs[o];
         }
-        self.ldl.solve_in_place(&mut self.work);
+        self.solver.solve(&mut self.work);
         for (&w, &o) in self.work.iter().zip(&self.amd_fwd) {
             rhs[o] = w;
         }
@@ -316,7 +337,11 @@ mod tests {
         // [1 1] is (1,-1): W value 1 - 1 = 0 -> singular reduced Hessian.
         let hess = [(0, 0), (1, 1)];
         let jac = [(0, 0), (0, 1)];
-        let mut k = Kkt::new(2, &[], 1, &hess, &jac).unwrap();
+        let pivot = PivotTolerance {
+            initial: 1e-6,
+            max: 0.1,
+        };
+        let mut k = Kkt::new(2, &[], 1, &hess, &jac, pivot).unwrap();
         k.fill(Some(&[2.0, 1.0]), &[1.0, 1.0], &[0.0, 0.0], 0.0, 0.0);
         assert_eq!(k.factor(), FactorOutcome::Ok);
         let mut rhs = vec![1.0, 2.0, 3.0];

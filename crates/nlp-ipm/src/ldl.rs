@@ -24,6 +24,7 @@
 //! Symbolic analysis once (supernodes, assembly tree, assembly maps);
 //! [`MultifrontalLdl::factor`] reuses all index storage.
 
+use crate::linear_solver::{FactorStats, Inertia, SymmetricIndefiniteSolver};
 use faer::Side;
 use faer::sparse::SymbolicSparseColMat;
 use faer::sparse::linalg::SupernodalThreshold;
@@ -31,13 +32,6 @@ use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, SymbolicCholeskyRaw, SymmetricOrdering, factorize_symbolic_cholesky,
 };
 
-/// Inertia of a factorized matrix: counts of positive, negative and zero pivots.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub(crate) struct Inertia {
-    pub positive: usize,
-    pub negative: usize,
-    pub zero: usize,
-}
 
 /// One eliminated front: its pivot block and the rows below.
 #[derive(Default)]
@@ -74,6 +68,8 @@ pub(crate) struct MultifrontalLdl {
     pos: Vec<usize>,
     /// Threshold u of the pivot tests.
     pub pivot_tolerance: f64,
+    /// Largest threshold reached by [`SymmetricIndefiniteSolver::increase_quality`].
+    pub pivot_tolerance_max: f64,
     /// Pivots with |d| at most `zero_tolerance` × the largest |entry| of
     /// the pivot's row in the original matrix (for a 2×2 block |det| against
     /// the product of its two rows' scales) count as zero.
@@ -158,6 +154,7 @@ impl MultifrontalLdl {
             pending: (0..ns).map(|_| None).collect(),
             pos: vec![usize::MAX; dim],
             pivot_tolerance: 1e-6,
+            pivot_tolerance_max: 0.1,
             zero_tolerance: 1e-14,
             front_buf: Vec::new(),
             w_buf: Vec::new(),
@@ -384,6 +381,35 @@ impl MultifrontalLdl {
             }
         }
         self.colscale = rmax;
+    }
+}
+
+impl SymmetricIndefiniteSolver for MultifrontalLdl {
+    fn factor(&mut self, values: &[f64]) -> Inertia {
+        MultifrontalLdl::factor(self, values)
+    }
+
+    fn solve(&mut self, rhs: &mut [f64]) {
+        self.solve_in_place(rhs);
+    }
+
+    /// Raise the pivot threshold u to min(u_max, u^0.75) (IPOPT's
+    /// `IncreaseQuality` of its MUMPS interface).
+    fn increase_quality(&mut self) -> bool {
+        let u = self.pivot_tolerance;
+        if u >= self.pivot_tolerance_max {
+            return false;
+        }
+        self.pivot_tolerance = u.powf(0.75).min(self.pivot_tolerance_max);
+        true
+    }
+
+    fn stats(&self) -> FactorStats {
+        FactorStats {
+            min_pivot: self.min_pivot,
+            max_pivot: self.max_pivot,
+            delayed: self.delayed,
+        }
     }
 }
 

@@ -24,6 +24,7 @@ mod iterate;
 mod kkt;
 mod ldl;
 mod line_search;
+mod linear_solver;
 mod mu_update;
 mod output;
 mod problem_data;

@@ -14,7 +14,7 @@
 use std::time::Instant;
 
 use crate::iterate::{Iterate, Layout};
-use crate::kkt::{FactorOutcome, Kkt};
+use crate::kkt::{FactorOutcome, Kkt, PivotTolerance};
 use crate::line_search::{Filter, LsOutcome, MAX_SOFT_RESTO_ITERS};
 use crate::problem_data::{InnerNlp, ProblemData};
 use crate::residuals::*;
@@ -304,14 +304,17 @@ pub(crate) struct Core {
 impl Core {
     pub fn new(nlp: &dyn InnerNlp, opts: Options, is_resto: bool) -> Result<Self, String> {
         let lay = Layout::new(nlp);
-        let mut kkt = Kkt::new(
+        let kkt = Kkt::new(
             lay.n,
             &lay.ineq,
             lay.m,
             nlp.hess_structure(),
             nlp.jac_structure(),
+            PivotTolerance {
+                initial: opts.pivot_tolerance,
+                max: opts.pivot_tolerance_max,
+            },
         )?;
-        kkt.set_pivot_tolerance(opts.pivot_tolerance, opts.pivot_tolerance_max);
         let (n, nw, m) = (lay.n, lay.nw, lay.m);
         let nj = nlp.jac_structure().len();
         let nh = nlp.hess_structure().len();
