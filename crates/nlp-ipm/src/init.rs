@@ -5,11 +5,12 @@
 //! the same KKT symbolic structure (dropped if larger than
 //! `constr_mult_init_max`). A warm start uses the user's multipliers.
 
-use crate::Status;
+use crate::iterate_data::IterateData;
 use crate::kkt::FactorOutcome;
 use crate::problem_data::InnerNlp;
 use crate::residuals::norm_inf;
-use crate::solver::{Core, Shared};
+use crate::search_direction::SearchDirection;
+use crate::{Options, Status};
 
 /// Project `v` into [lo + p_L, up − p_U] (IPOPT `push_variables`).
 pub(crate) fn push_into(v: f64, lo: f64, up: f64, push: f64, frac: f64) -> f64 {
@@ -34,16 +35,23 @@ pub(crate) fn push_into(v: f64, lo: f64, up: f64, push: f64, frac: f64) -> f64 {
 /// (y, z_L, z_U) with z of length n.
 pub(crate) type WarmStart = (Vec<f64>, Vec<f64>, Vec<f64>);
 
-impl Core {
-    /// Standard (or warm) initialization from x0 (free variables).
-    pub(crate) fn initialize(
-        &mut self,
+/// The starting-point strategy (IPOPT's `IterateInitializer`).
+pub(crate) struct IterateInitializer<'o> {
+    pub opts: &'o Options,
+}
+
+impl IterateInitializer<'_> {
+    /// Standard (or warm) initialization from x0 (free variables): the
+    /// iterate in `data` is set and evaluated.
+    pub fn initialize(
+        &self,
+        data: &mut IterateData,
+        dir: &mut SearchDirection,
         nlp: &mut dyn InnerNlp,
         x0: &[f64],
         warm: Option<&WarmStart>,
-        _sh: &mut Shared,
     ) -> Result<(), Status> {
-        let o = &self.opts;
+        let o = self.opts;
         let (push, frac, spush, sfrac) = if warm.is_some() {
             (
                 o.warm_start_bound_push,
@@ -59,90 +67,84 @@ impl Core {
                 o.slack_bound_frac,
             )
         };
-        let lay = &self.lay;
+        let lay = &data.lay;
         let n = lay.n;
         for i in 0..n {
-            self.it.w[i] = push_into(x0[i], lay.lo[i], lay.up[i], push, frac);
+            data.it.w[i] = push_into(x0[i], lay.lo[i], lay.up[i], push, frac);
         }
-        if !nlp.eval_g(&self.it.w[..n], &mut self.g) {
+        if !nlp.eval_g(&data.it.w[..n], &mut data.g) {
             return Err(Status::InvalidNumber);
         }
         for (k, &j) in lay.ineq.iter().enumerate() {
             let i = n + k;
-            self.it.w[i] = push_into(self.g[j], lay.lo[i], lay.up[i], spush, sfrac);
+            data.it.w[i] = push_into(data.g[j], lay.lo[i], lay.up[i], spush, sfrac);
         }
-        if !self.evaluate_current(nlp) {
+        if !data.evaluate_current(nlp) {
             return Err(Status::InvalidNumber);
         }
-        let lay = &self.lay;
-        let zinit = self.opts.bound_mult_init_val;
+        let lay = &data.lay;
+        let zinit = o.bound_mult_init_val;
         for i in 0..lay.nw {
-            self.it.zl[i] = if lay.has_lo[i] { zinit } else { 0.0 };
-            self.it.zu[i] = if lay.has_up[i] { zinit } else { 0.0 };
+            data.it.zl[i] = if lay.has_lo[i] { zinit } else { 0.0 };
+            data.it.zu[i] = if lay.has_up[i] { zinit } else { 0.0 };
         }
         match warm {
             Some((y, zl, zu)) => {
-                let mb = self.opts.warm_start_mult_bound_push;
-                self.it.y.copy_from_slice(y);
+                let mb = o.warm_start_mult_bound_push;
+                data.it.y.copy_from_slice(y);
                 for i in 0..n {
-                    self.it.zl[i] = if lay.has_lo[i] { zl[i].max(mb) } else { 0.0 };
-                    self.it.zu[i] = if lay.has_up[i] { zu[i].max(mb) } else { 0.0 };
+                    data.it.zl[i] = if lay.has_lo[i] { zl[i].max(mb) } else { 0.0 };
+                    data.it.zu[i] = if lay.has_up[i] { zu[i].max(mb) } else { 0.0 };
                 }
                 // Slack multipliers from y: v_U − v_L = y_d.
                 for (k, &j) in lay.ineq.iter().enumerate() {
                     let i = n + k;
                     let yj = y[j];
-                    self.it.zl[i] = if lay.has_lo[i] { (-yj).max(mb) } else { 0.0 };
-                    self.it.zu[i] = if lay.has_up[i] { yj.max(mb) } else { 0.0 };
+                    data.it.zl[i] = if lay.has_lo[i] { (-yj).max(mb) } else { 0.0 };
+                    data.it.zu[i] = if lay.has_up[i] { yj.max(mb) } else { 0.0 };
                 }
             }
-            None => self.least_squares_multipliers(),
-        }
-        Ok(())
-    }
-
-    /// Initialization from a given primal-dual point (restoration phase).
-    pub(crate) fn initialize_given(&mut self, nlp: &mut dyn InnerNlp) -> Result<(), Status> {
-        if !self.evaluate_current(nlp) {
-            return Err(Status::InvalidNumber);
+            None => self.least_squares_multipliers(data, dir),
         }
         Ok(())
     }
 
     /// y = argmin ‖∇f + Aᵀy − z_L + z_U‖₂ via [[I, Aᵀ],[A, 0]] (same pattern as
     /// the KKT matrix); y = 0 if that fails or ‖y‖∞ > constr_mult_init_max.
-    pub(crate) fn least_squares_multipliers(&mut self) {
-        let lay = &self.lay;
-        self.it.y.iter_mut().for_each(|v| *v = 0.0);
+    fn least_squares_multipliers(&self, data: &mut IterateData, dir: &mut SearchDirection) {
+        let lay = &data.lay;
+        data.it.y.iter_mut().for_each(|v| *v = 0.0);
         if lay.m == 0 || self.opts.constr_mult_init_max <= 0.0 {
             return;
         }
         let nw = lay.nw;
-        for v in self.sigma.iter_mut() {
+        for v in dir.sigma.iter_mut() {
             *v = 1.0;
         }
-        self.kkt.fill(None, &self.jac, &self.sigma, 0.0, 0.0);
-        if self.kkt.factor() != FactorOutcome::Ok {
+        let kkt = &mut dir.kkt;
+        kkt.fill(None, &data.jac, &dir.sigma, 0.0, 0.0);
+        if kkt.factor() != FactorOutcome::Ok {
             return;
         }
         // A pivot at round-off level relative to the largest one: the
         // system is singular (IPOPT's least-squares multipliers fail then).
-        if self.kkt.min_pivot <= 1e-12 * self.kkt.max_pivot {
-            self.kkt.have_factor = false;
+        if kkt.min_pivot <= 1e-12 * kkt.max_pivot {
+            kkt.have_factor = false;
             return;
         }
+        let kv = &mut dir.kv;
         for i in 0..nw {
-            let gf = if i < lay.n { self.grad_f[i] } else { 0.0 };
-            self.kv[i] = -(gf - self.it.zl[i] + self.it.zu[i]);
+            let gf = if i < lay.n { data.grad_f[i] } else { 0.0 };
+            kv[i] = -(gf - data.it.zl[i] + data.it.zu[i]);
         }
         for j in 0..lay.m {
-            self.kv[nw + j] = 0.0;
+            kv[nw + j] = 0.0;
         }
-        self.kkt.solve_in_place(&mut self.kv);
-        let y = &self.kv[nw..];
+        kkt.solve_in_place(kv);
+        let y = &kv[nw..];
         if y.iter().all(|v| v.is_finite()) && norm_inf(y) <= self.opts.constr_mult_init_max {
-            self.it.y.copy_from_slice(y);
+            data.it.y.copy_from_slice(y);
         }
-        self.kkt.have_factor = false;
+        kkt.have_factor = false;
     }
 }

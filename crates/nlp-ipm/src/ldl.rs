@@ -32,7 +32,6 @@ use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, SymbolicCholeskyRaw, SymmetricOrdering, factorize_symbolic_cholesky,
 };
 
-
 /// One eliminated front: its pivot block and the rows below.
 #[derive(Default)]
 struct FrontFactor {

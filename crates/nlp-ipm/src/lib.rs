@@ -19,17 +19,22 @@ pub mod options;
 pub mod problem;
 pub mod solution;
 
+mod convergence;
+mod info;
 mod init;
 mod iterate;
+mod iterate_data;
 mod kkt;
 mod ldl;
 mod line_search;
 mod linear_solver;
 mod mu_update;
 mod output;
+mod perturbation;
 mod problem_data;
 mod residuals;
 mod restoration;
+mod search_direction;
 mod solver;
 
 pub use derivative_check::{
@@ -37,10 +42,10 @@ pub use derivative_check::{
     check_derivatives,
 };
 pub use error::ProblemError;
+pub use info::IterateView;
 pub use options::{MuOracle, MuStrategy, Options};
 pub use problem::NlpProblem;
 pub use solution::{EvaluationCounts, IterationRecord, SolveResult, Status, Timings};
-pub use solver::IterateView;
 
 /// Solve `problem` with `options`.
 ///

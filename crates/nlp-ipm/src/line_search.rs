@@ -4,10 +4,12 @@
 //! acceptability, second-order corrections, α_min, tiny steps and
 //! backtracking on non-finite evaluations.
 
+use crate::Options;
 use crate::iterate::{Iterate, Layout};
+use crate::iterate_data::IterateData;
 use crate::problem_data::InnerNlp;
-use crate::residuals::{barrier_gradient, barrier_objective, norm1, primal_residual};
-use crate::solver::Core;
+use crate::residuals::{a_transpose_y, barrier_gradient, dual_residual, norm_inf, norm1};
+use crate::search_direction::SearchDirection;
 
 // IPOPT defaults.
 const THETA_MAX_FACT: f64 = 1e4;
@@ -25,7 +27,7 @@ const OBJ_MAX_INC: f64 = 5.0;
 const TINY_STEP_Y_TOL: f64 = 1e-2;
 /// IPOPT `soft_resto_pderror_reduction_factor`, `max_soft_resto_iters`.
 const SOFT_RESTO_PDERROR_REDUCTION: f64 = 0.9999;
-pub(crate) const MAX_SOFT_RESTO_ITERS: usize = 10;
+const MAX_SOFT_RESTO_ITERS: usize = 10;
 
 /// IPOPT's `Compare_le`: lhs <= rhs up to 10 ε |base|.
 fn compare_le(lhs: f64, rhs: f64, base: f64) -> bool {
@@ -100,10 +102,10 @@ const FILTER_RESET_TRIGGER: usize = 5;
 
 /// State of the filter-reset heuristic.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct FilterResetState {
-    pub last_rejection_due_to_filter: bool,
-    pub successive: usize,
-    pub n_resets: usize,
+struct FilterResetState {
+    last_rejection_due_to_filter: bool,
+    successive: usize,
+    n_resets: usize,
 }
 
 /// IPOPT `watchdog_shortened_iter_trigger`, `watchdog_trial_iter_max`.
@@ -113,9 +115,9 @@ const WATCHDOG_TRIAL_ITER_MAX: usize = 3;
 /// Watchdog state (IPOPT `BacktrackingLineSearch::StartWatchDog`) with
 /// preallocated copies of the watchdog point.
 #[derive(Clone, Debug)]
-pub(crate) struct Watchdog {
-    pub active: bool,
-    pub shortened: usize,
+struct Watchdog {
+    active: bool,
+    shortened: usize,
     trials: usize,
     alpha_test: f64,
     reference: Reference,
@@ -128,7 +130,7 @@ pub(crate) struct Watchdog {
 }
 
 impl Watchdog {
-    pub fn new(nw: usize, n: usize, m: usize, nj: usize) -> Self {
+    fn new(nw: usize, n: usize, m: usize, nj: usize) -> Self {
         Self {
             active: false,
             shortened: 0,
@@ -149,20 +151,144 @@ impl Watchdog {
     }
 }
 
-pub(crate) enum LsOutcome {
-    Accepted,
-    Failed,
-}
-
 /// Reference values of the line search at the current iterate.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Reference {
+struct Reference {
     theta: f64,
     phi: f64,
     gtd: f64,
 }
 
-impl Core {
+/// The filter line search with its state (IPOPT's `BacktrackingLineSearch`
+/// with `FilterLSAcceptor`): the filter, θ_max/θ_min, the filter-reset
+/// heuristic, the watchdog, the soft restoration phase, and its scratch
+/// vectors (second-order correction, barrier gradient, soft-restoration trial
+/// multipliers).
+pub(crate) struct FilterLineSearch {
+    pub filter: Filter,
+    theta_max: f64,
+    theta_min: f64,
+    initialized: bool,
+    fr: FilterResetState,
+    wd: Watchdog,
+    /// The previous step was a tiny step with small ‖Δy‖∞.
+    last_tiny: bool,
+    /// Soft restoration phase (IPOPT `in_soft_resto_phase_`) and its counter.
+    in_soft_resto: bool,
+    soft_resto_count: usize,
+    max_soc: usize,
+    /// Second-order-correction step and its constraint right-hand side.
+    d_soc: Iterate,
+    rc_soc: Vec<f64>,
+    /// ∇φ_μ at the current iterate (scratch, length nw).
+    gbar: Vec<f64>,
+    /// Trial multipliers and ∇L of the soft restoration test (scratch).
+    soft_trial: Iterate,
+    soft_grad_lag: Vec<f64>,
+}
+
+/// Result of the filter line search.
+enum LsOutcome {
+    Accepted,
+    Failed,
+}
+
+impl FilterLineSearch {
+    /// Empty filter and workspace for the problem of `data`.
+    pub fn new(data: &IterateData, opts: &Options) -> Self {
+        let lay = &data.lay;
+        let (nw, m) = (lay.nw, lay.m);
+        Self {
+            filter: Filter::default(),
+            theta_max: f64::INFINITY,
+            theta_min: 0.0,
+            initialized: false,
+            fr: Default::default(),
+            wd: Watchdog::new(nw, lay.n, m, data.jac.len()),
+            last_tiny: false,
+            in_soft_resto: false,
+            soft_resto_count: 0,
+            max_soc: opts.max_soc,
+            d_soc: Iterate::zeros(nw, m),
+            rc_soc: vec![0.0; m],
+            gbar: vec![0.0; nw],
+            soft_trial: Iterate::zeros(nw, m),
+            soft_grad_lag: vec![0.0; nw],
+        }
+    }
+
+    /// Find an acceptable trial point along `data.d` (IPOPT's
+    /// `FindAcceptableTrialPoint`): the filter line search or, after it
+    /// failed, the soft restoration phase of full primal-dual steps. On
+    /// `true` the trial point and the step sizes are in `data`, ready for
+    /// [`IterateData::accept_trial`]; on `false` the restoration phase must
+    /// run. `free_mu` says that the adaptive μ update is in free mode (the
+    /// soft restoration test then measures the primal-dual error at μ = 0).
+    pub fn find_acceptable_trial_point(
+        &mut self,
+        data: &mut IterateData,
+        dir: &mut SearchDirection,
+        nlp: &mut dyn InnerNlp,
+        free_mu: bool,
+    ) -> bool {
+        if self.in_soft_resto {
+            // Soft restoration phase: primal-dual steps until the filter
+            // line search accepts again.
+            self.soft_resto_count += 1;
+            match self.try_soft_resto_step(data, nlp, free_mu) {
+                Some(orig) if self.soft_resto_count <= MAX_SOFT_RESTO_ITERS => {
+                    if orig {
+                        self.in_soft_resto = false;
+                        self.soft_resto_count = 0;
+                    }
+                    data.step.tag = if orig { 'S' } else { 's' };
+                    true
+                }
+                _ => false,
+            }
+        } else {
+            match self.line_search(data, dir, nlp) {
+                LsOutcome::Accepted => true,
+                LsOutcome::Failed => {
+                    // Start the soft restoration phase: the filter gets the
+                    // current point, then try the full primal-dual step.
+                    let theta = data.theta();
+                    let phi = data.barrier_objective();
+                    self.filter.add(theta, phi);
+                    data.trial_derivs_valid = false;
+                    match self.try_soft_resto_step(data, nlp, free_mu) {
+                        Some(orig) => {
+                            self.in_soft_resto = !orig;
+                            self.soft_resto_count = 0;
+                            data.step.tag = if orig { 'S' } else { 's' };
+                            true
+                        }
+                        None => {
+                            self.in_soft_resto = true;
+                            false
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Leave the soft restoration phase before the restoration phase runs.
+    /// Returns true if the filter already holds the current point (it was
+    /// added when the soft restoration phase started).
+    pub fn leave_soft_restoration(&mut self) -> bool {
+        let filter_has_current = self.in_soft_resto;
+        self.in_soft_resto = false;
+        self.soft_resto_count = 0;
+        filter_has_current
+    }
+
+    /// Back from the restoration phase: the watchdog starts afresh.
+    pub fn after_restoration(&mut self) {
+        self.wd.shortened = 0;
+        self.wd.active = false;
+    }
+
     fn is_ftype(&self, r: &Reference, alpha: f64) -> bool {
         r.gtd < 0.0 && alpha * (-r.gtd).powf(S_PHI) > DELTA * r.theta.powf(S_THETA)
     }
@@ -205,7 +331,7 @@ impl Core {
                 self.fr.successive += 1;
                 if self.fr.successive >= FILTER_RESET_TRIGGER {
                     self.fr.n_resets += 1;
-                    self.reset_line_search();
+                    self.reset();
                 }
             } else {
                 self.fr.successive = 0;
@@ -215,8 +341,9 @@ impl Core {
         true
     }
 
-    /// IPOPT's line-search `Reset()`: empty filter, heuristic counters zeroed.
-    pub(crate) fn reset_line_search(&mut self) {
+    /// IPOPT's line-search `Reset()`: empty filter, heuristic counters
+    /// zeroed (after every change of μ).
+    pub fn reset(&mut self) {
         self.filter.clear();
         self.fr.successive = 0;
         self.fr.last_rejection_due_to_filter = false;
@@ -233,37 +360,12 @@ impl Core {
         ALPHA_MIN_FRAC * a
     }
 
-    /// Evaluate f and g at `self.w_t`; θ and φ there, or None.
-    fn eval_trial(&mut self, nlp: &mut dyn InnerNlp) -> Option<(f64, f64)> {
-        let n = self.lay.n;
-        let f = nlp.eval_f(&self.w_t[..n])?;
-        if !nlp.eval_g(&self.w_t[..n], &mut self.g_t) {
-            return None;
-        }
-        self.f_t = f;
-        primal_residual(&self.lay, &self.g_t, &self.w_t, &mut self.rc_t);
-        let theta = norm1(&self.rc_t);
-        let phi = barrier_objective(&self.lay, f, &self.w_t, self.mu);
-        if theta.is_finite() && phi.is_finite() {
-            Some((theta, phi))
-        } else {
-            None
-        }
-    }
-
-    fn set_trial(&mut self, alpha: f64, use_soc: bool) {
-        let d = if use_soc { &self.d_soc.w } else { &self.d.w };
-        for i in 0..self.lay.nw {
-            self.w_t[i] = self.it.w[i] + alpha * d[i];
-        }
-    }
-
     /// Reference values (θ, φ_μ, ∇φ_μᵀΔ) at the current iterate and step.
-    fn reference_here(&mut self) -> Reference {
-        let theta = self.theta();
-        let phi = barrier_objective(&self.lay, self.f, &self.it.w, self.mu);
-        barrier_gradient(&self.lay, &self.grad_f, &self.it.w, self.mu, &mut self.gbar);
-        let gtd: f64 = self.gbar.iter().zip(&self.d.w).map(|(a, b)| a * b).sum();
+    fn reference_here(&mut self, data: &IterateData) -> Reference {
+        let theta = data.theta();
+        let phi = data.barrier_objective();
+        barrier_gradient(&data.lay, &data.grad_f, &data.it.w, data.mu, &mut self.gbar);
+        let gtd: f64 = self.gbar.iter().zip(&data.d.w).map(|(a, b)| a * b).sum();
         Reference { theta, phi, gtd }
     }
 
@@ -271,39 +373,44 @@ impl Core {
     /// (`watchdog_shortened_iter_trigger` = 10, `watchdog_trial_iter_max` =
     /// 3). On success the trial point is in `w_t, f_t, g_t`, the step in
     /// `d`, and the step sizes in `alpha_pr/du`.
-    pub(crate) fn line_search(&mut self, nlp: &mut dyn InnerNlp) -> LsOutcome {
-        let r_cur = self.reference_here();
-        if !self.ls_initialized {
+    fn line_search(
+        &mut self,
+        data: &mut IterateData,
+        dir: &mut SearchDirection,
+        nlp: &mut dyn InnerNlp,
+    ) -> LsOutcome {
+        let r_cur = self.reference_here(data);
+        if !self.initialized {
             self.theta_max = THETA_MAX_FACT * r_cur.theta.max(1.0);
             self.theta_min = THETA_MIN_FACT * r_cur.theta.max(1.0);
-            self.ls_initialized = true;
+            self.initialized = true;
         }
-        let mut tiny = self.is_tiny_step();
+        let mut tiny = data.is_tiny_step();
         if self.wd.active && tiny {
-            self.stop_watchdog();
+            self.stop_watchdog(data, dir);
             tiny = false;
         }
         if !self.wd.active && !tiny && self.wd.shortened >= WATCHDOG_SHORTENED_ITER_TRIGGER {
-            self.start_watchdog(r_cur);
+            self.start_watchdog(r_cur, data);
         }
-        let tau = self.tau;
+        let tau = data.tau;
         // Tiny step: take it without a line search. As IPOPT, the μ decrease
         // is forced (tiny_step_flag) only when the previous iteration was a
         // tiny step with ‖Δy‖∞ < tiny_step_y_tol as well.
         if tiny {
-            let alpha_max = fraction_to_boundary_primal(&self.lay, &self.it.w, &self.d.w, tau);
-            self.set_trial(alpha_max, false);
-            if self.eval_trial(nlp).is_some() {
-                self.info.ls = 1;
+            let alpha_max = fraction_to_boundary_primal(&data.lay, &data.it.w, &data.d.w, tau);
+            data.set_trial(alpha_max);
+            if data.eval_trial(nlp).is_some() {
+                data.step.ls = 1;
                 if self.last_tiny {
-                    self.info.tag = 'T';
-                    self.tiny_step_flag = true;
+                    data.step.tag = 'T';
+                    data.tiny_step_flag = true;
                 } else {
-                    self.info.tag = 't';
+                    data.step.tag = 't';
                 }
-                self.last_tiny = crate::residuals::norm_inf(&self.d.y) < TINY_STEP_Y_TOL;
-                self.alpha_pr = alpha_max;
-                self.alpha_du = self.dual_alpha_max();
+                self.last_tiny = norm_inf(&data.d.y) < TINY_STEP_Y_TOL;
+                data.alpha_pr = alpha_max;
+                data.alpha_du = dual_alpha_max(data);
                 self.wd.shortened = 0;
                 return LsOutcome::Accepted;
             }
@@ -314,9 +421,9 @@ impl Core {
             let (r, alpha_test) = if self.wd.active {
                 (self.wd.reference, Some(self.wd.alpha_test))
             } else {
-                (self.reference_here(), None)
+                (self.reference_here(data), None)
             };
-            match self.backtrack(nlp, &r, skip_first, alpha_test) {
+            match self.backtrack(data, dir, nlp, &r, skip_first, alpha_test) {
                 Backtrack::Accepted { first } => {
                     if self.wd.active {
                         // Watchdog successful.
@@ -336,17 +443,17 @@ impl Core {
                     self.wd.trials += 1;
                     if eval_error || self.wd.trials > WATCHDOG_TRIAL_ITER_MAX {
                         // Back to the watchdog point, backtracking from there.
-                        self.stop_watchdog();
+                        self.stop_watchdog(data, dir);
                         skip_first = true;
                         continue;
                     }
                     // Take the full step anyway (tag 'w'); the trial point is
                     // the one just evaluated at α_max.
-                    self.info.tag = 'w';
-                    self.info.ls = 1;
-                    self.alpha_pr =
-                        fraction_to_boundary_primal(&self.lay, &self.it.w, &self.d.w, tau);
-                    self.alpha_du = self.dual_alpha_max();
+                    data.step.tag = 'w';
+                    data.step.ls = 1;
+                    data.alpha_pr =
+                        fraction_to_boundary_primal(&data.lay, &data.it.w, &data.d.w, tau);
+                    data.alpha_du = dual_alpha_max(data);
                     self.wd.shortened = 0;
                     return LsOutcome::Accepted;
                 }
@@ -354,31 +461,22 @@ impl Core {
         }
     }
 
-    fn dual_alpha_max(&self) -> f64 {
-        fraction_to_boundary_dual(
-            &self.lay,
-            &self.it.zl,
-            &self.it.zu,
-            &self.d.zl,
-            &self.d.zu,
-            self.tau,
-        )
-    }
-
     /// IPOPT's DoBacktrackingLineSearch against the reference `r`; with
     /// `alpha_test` (watchdog) the f-type/Armijo tests use that step size and
     /// only the full step is tried.
     fn backtrack(
         &mut self,
+        data: &mut IterateData,
+        dir: &mut SearchDirection,
         nlp: &mut dyn InnerNlp,
         r: &Reference,
         skip_first: bool,
         alpha_test: Option<f64>,
     ) -> Backtrack {
-        let tau = self.tau;
-        let theta_curr = self.theta();
-        let alpha_max = fraction_to_boundary_primal(&self.lay, &self.it.w, &self.d.w, tau);
-        let alpha_z = self.dual_alpha_max();
+        let tau = data.tau;
+        let theta_curr = data.theta();
+        let alpha_max = fraction_to_boundary_primal(&data.lay, &data.it.w, &data.d.w, tau);
+        let alpha_z = dual_alpha_max(data);
         let in_wd = alpha_test.is_some();
         let alpha_min = if in_wd { alpha_max } else { self.alpha_min(r) };
         let mut alpha = alpha_max;
@@ -388,9 +486,9 @@ impl Core {
         let mut n_steps = 0usize;
         let mut eval_error = false;
         while alpha > alpha_min || n_steps == 0 {
-            self.set_trial(alpha, false);
+            data.set_trial(alpha);
             let at = alpha_test.unwrap_or(alpha);
-            match self.eval_trial(nlp) {
+            match data.eval_trial(nlp) {
                 Some((theta_t, phi_t)) => {
                     if self.trial_acceptable(r, at, theta_t, phi_t) {
                         let ftype = self.is_ftype(r, at) && self.armijo(r, at, phi_t);
@@ -398,10 +496,10 @@ impl Core {
                             self.filter
                                 .add((1.0 - GAMMA_THETA) * r.theta, r.phi - GAMMA_PHI * r.theta);
                         }
-                        self.info.tag = if ftype { 'f' } else { 'h' };
-                        self.info.ls = n_steps + 1;
-                        self.alpha_pr = alpha;
-                        self.alpha_du = alpha_z;
+                        data.step.tag = if ftype { 'f' } else { 'h' };
+                        data.step.ls = n_steps + 1;
+                        data.alpha_pr = alpha;
+                        data.alpha_du = alpha_z;
                         return Backtrack::Accepted {
                             first: n_steps == 0 && !skip_first,
                         };
@@ -411,20 +509,20 @@ impl Core {
                     }
                     if alpha == alpha_max
                         && theta_curr <= theta_t
-                        && self.opts.max_soc > 0
+                        && self.max_soc > 0
                         && let Some((alpha_soc, phi_soc)) =
-                            self.second_order_correction(nlp, r, at, theta_t)
+                            self.second_order_correction(data, dir, nlp, r, at, theta_t)
                     {
                         let ftype = self.is_ftype(r, at) && self.armijo(r, at, phi_soc);
                         if !ftype {
                             self.filter
                                 .add((1.0 - GAMMA_THETA) * r.theta, r.phi - GAMMA_PHI * r.theta);
                         }
-                        self.info.tag = if ftype { 'F' } else { 'H' };
-                        self.info.ls = n_steps + 1;
-                        std::mem::swap(&mut self.d, &mut self.d_soc);
-                        self.alpha_pr = alpha_soc;
-                        self.alpha_du = self.dual_alpha_max();
+                        data.step.tag = if ftype { 'F' } else { 'H' };
+                        data.step.ls = n_steps + 1;
+                        std::mem::swap(&mut data.d, &mut self.d_soc);
+                        data.alpha_pr = alpha_soc;
+                        data.alpha_du = dual_alpha_max(data);
                         return Backtrack::Accepted {
                             first: n_steps == 0 && !skip_first,
                         };
@@ -440,39 +538,39 @@ impl Core {
             alpha *= ALPHA_RED_FACTOR;
             n_steps += 1;
         }
-        self.info.ls = n_steps + 1;
+        data.step.ls = n_steps + 1;
         Backtrack::Failed { eval_error }
     }
 
     /// Remember the current point, its step and the reference values.
-    fn start_watchdog(&mut self, r: Reference) {
+    fn start_watchdog(&mut self, r: Reference, data: &IterateData) {
         let wd = &mut self.wd;
         wd.active = true;
         wd.trials = 0;
         wd.reference = r;
-        wd.it.copy_from(&self.it);
-        wd.d.copy_from(&self.d);
-        wd.f = self.f;
-        wd.grad_f.copy_from_slice(&self.grad_f);
-        wd.g.copy_from_slice(&self.g);
-        wd.jac.copy_from_slice(&self.jac);
-        wd.alpha_test = fraction_to_boundary_primal(&self.lay, &self.it.w, &self.d.w, self.tau);
+        wd.it.copy_from(&data.it);
+        wd.d.copy_from(&data.d);
+        wd.f = data.f;
+        wd.grad_f.copy_from_slice(&data.grad_f);
+        wd.g.copy_from_slice(&data.g);
+        wd.jac.copy_from_slice(&data.jac);
+        wd.alpha_test = fraction_to_boundary_primal(&data.lay, &data.it.w, &data.d.w, data.tau);
     }
 
     /// Return to the watchdog point and its step.
-    fn stop_watchdog(&mut self) {
+    fn stop_watchdog(&mut self, data: &mut IterateData, dir: &mut SearchDirection) {
         let wd = &mut self.wd;
         wd.active = false;
         wd.shortened = 0;
-        self.it.copy_from(&wd.it);
-        self.d.copy_from(&wd.d);
-        self.f = wd.f;
-        self.grad_f.copy_from_slice(&wd.grad_f);
-        self.g.copy_from_slice(&wd.g);
-        self.jac.copy_from_slice(&wd.jac);
-        self.update_residuals();
+        data.it.copy_from(&wd.it);
+        data.d.copy_from(&wd.d);
+        data.f = wd.f;
+        data.grad_f.copy_from_slice(&wd.grad_f);
+        data.g.copy_from_slice(&wd.g);
+        data.jac.copy_from_slice(&wd.jac);
+        data.update_residuals();
         // The factorization belongs to the abandoned point: no SOC from it.
-        self.kkt.have_factor = false;
+        dir.kkt.have_factor = false;
     }
 
     /// Second-order corrections (at most `max_soc`), each tested with the
@@ -480,39 +578,41 @@ impl Core {
     /// `d_soc` its step; returns (α_soc, φ_trial).
     fn second_order_correction(
         &mut self,
+        data: &mut IterateData,
+        dir: &mut SearchDirection,
         nlp: &mut dyn InnerNlp,
         r: &Reference,
         alpha: f64,
         theta_trial0: f64,
     ) -> Option<(f64, f64)> {
-        if !self.kkt.have_factor {
+        if !dir.kkt.have_factor {
             return None;
         }
         let mut theta_trial = theta_trial0;
         let mut theta_old = 0.0;
         let mut alpha_soc = alpha;
-        self.rc_soc.copy_from_slice(&self.rc);
-        // The Newton right-hand side is still in `rhs` except for the
+        self.rc_soc.copy_from_slice(&data.rc);
+        // The Newton right-hand side is still in `dir.rhs` except for the
         // constraint part, which is replaced below.
         let mut count = 0;
-        while count < self.opts.max_soc {
+        while count < self.max_soc {
             if count > 0 && theta_trial > KAPPA_SOC * theta_old {
                 break;
             }
             theta_old = theta_trial;
-            for j in 0..self.lay.m {
-                self.rc_soc[j] = alpha_soc * self.rc_soc[j] + self.rc_t[j];
-                self.rhs.y[j] = -self.rc_soc[j];
+            for j in 0..data.lay.m {
+                self.rc_soc[j] = alpha_soc * self.rc_soc[j] + data.rc_t[j];
+                dir.rhs.y[j] = -self.rc_soc[j];
             }
-            let _ = self.solve_with_refinement();
-            self.d_soc.copy_from(&self.sol);
-            alpha_soc = fraction_to_boundary_primal(&self.lay, &self.it.w, &self.d_soc.w, self.tau);
-            self.set_trial(alpha_soc, true);
+            let _ = dir.solve_with_refinement(data);
+            self.d_soc.copy_from(&dir.sol);
+            alpha_soc = fraction_to_boundary_primal(&data.lay, &data.it.w, &self.d_soc.w, data.tau);
+            data.set_trial_along(alpha_soc, &self.d_soc.w);
             count += 1;
-            match self.eval_trial(nlp) {
+            match data.eval_trial(nlp) {
                 Some((theta_t, phi_t)) => {
                     if self.trial_acceptable(r, alpha, theta_t, phi_t) {
-                        self.restore_newton_rhs_y();
+                        restore_newton_rhs_y(data, dir);
                         return Some((alpha_soc, phi_t));
                     }
                     theta_trial = theta_t;
@@ -520,24 +620,8 @@ impl Core {
                 None => break,
             }
         }
-        self.restore_newton_rhs_y();
+        restore_newton_rhs_y(data, dir);
         None
-    }
-
-    /// Average 1-norm primal-dual error at (w, y, z) with residuals `gl`
-    /// (∇L) and `rc`, at barrier parameter μ.
-    fn pd_error(&self, w: &[f64], zl: &[f64], zu: &[f64], gl: &[f64], rc: &[f64], mu: f64) -> f64 {
-        let lay = &self.lay;
-        let mut e = crate::residuals::norm1(gl) + crate::residuals::norm1(rc);
-        for i in 0..lay.nw {
-            if lay.has_lo[i] {
-                e += ((w[i] - lay.lo[i]) * zl[i] - mu).abs();
-            }
-            if lay.has_up[i] {
-                e += ((lay.up[i] - w[i]) * zu[i] - mu).abs();
-            }
-        }
-        e / ((lay.nw + lay.m + lay.n_lo + lay.n_up).max(1) as f64)
     }
 
     /// IPOPT's `TrySoftRestoStep`: the full primal-dual step with the common
@@ -546,91 +630,110 @@ impl Core {
     /// the primal-dual error by the factor 0.9999, `None` if neither. On
     /// `Some`, the trial point (with ∇f and J evaluated) is ready for
     /// `accept_trial`.
-    pub(crate) fn try_soft_resto_step(&mut self, nlp: &mut dyn InnerNlp) -> Option<bool> {
-        let tau = self.tau;
-        let ap = fraction_to_boundary_primal(&self.lay, &self.it.w, &self.d.w, tau);
+    fn try_soft_resto_step(
+        &mut self,
+        data: &mut IterateData,
+        nlp: &mut dyn InnerNlp,
+        free_mu: bool,
+    ) -> Option<bool> {
+        let tau = data.tau;
+        let ap = fraction_to_boundary_primal(&data.lay, &data.it.w, &data.d.w, tau);
         let ad = fraction_to_boundary_dual(
-            &self.lay,
-            &self.it.zl,
-            &self.it.zu,
-            &self.d.zl,
-            &self.d.zu,
+            &data.lay,
+            &data.it.zl,
+            &data.it.zu,
+            &data.d.zl,
+            &data.d.zu,
             tau,
         );
         let alpha = ap.min(ad);
-        let theta = self.theta();
-        let phi = barrier_objective(&self.lay, self.f, &self.it.w, self.mu);
-        barrier_gradient(&self.lay, &self.grad_f, &self.it.w, self.mu, &mut self.gbar);
-        let gtd: f64 = self.gbar.iter().zip(&self.d.w).map(|(a, b)| a * b).sum();
-        let r = Reference { theta, phi, gtd };
-        self.set_trial(alpha, false);
-        let (theta_t, phi_t) = self.eval_trial(nlp)?;
-        self.alpha_pr = alpha;
-        self.alpha_du = alpha;
-        self.info.ls = 1;
+        let r = self.reference_here(data);
+        data.set_trial(alpha);
+        let (theta_t, phi_t) = data.eval_trial(nlp)?;
+        data.alpha_pr = alpha;
+        data.alpha_du = alpha;
+        data.step.ls = 1;
         if self.trial_acceptable(&r, 0.0, theta_t, phi_t) {
             return Some(true);
         }
-        let n = self.lay.n;
-        if !nlp.eval_grad(&self.w_t[..n], &mut self.grad_t)
-            || !nlp.eval_jac(&self.w_t[..n], &mut self.jac_t)
+        let n = data.lay.n;
+        if !nlp.eval_grad(&data.w_t[..n], &mut data.grad_t)
+            || !nlp.eval_jac(&data.w_t[..n], &mut data.jac_t)
         {
             return None;
         }
-        self.trial_derivs_valid = true;
-        // Trial multipliers and residuals (scratch: d_aff).
-        let mut t = std::mem::replace(&mut self.d_aff, crate::iterate::Iterate::zeros(0, 0));
-        for j in 0..self.lay.m {
-            t.y[j] = self.it.y[j] + alpha * self.d.y[j];
+        data.trial_derivs_valid = true;
+        // Trial multipliers and residuals.
+        let lay = &data.lay;
+        let t = &mut self.soft_trial;
+        for j in 0..lay.m {
+            t.y[j] = data.it.y[j] + alpha * data.d.y[j];
         }
-        for i in 0..self.lay.nw {
-            t.zl[i] = self.it.zl[i] + alpha * self.d.zl[i];
-            t.zu[i] = self.it.zu[i] + alpha * self.d.zu[i];
-            t.w[i] = self.w_t[i];
+        for i in 0..lay.nw {
+            t.zl[i] = data.it.zl[i] + alpha * data.d.zl[i];
+            t.zu[i] = data.it.zu[i] + alpha * data.d.zu[i];
+            t.w[i] = data.w_t[i];
         }
-        crate::residuals::a_transpose_y(
-            &self.lay,
-            &self.jac_struct,
-            &self.jac_t,
-            &t.y,
-            &mut self.gbar,
-        );
-        let mut gl = std::mem::take(&mut self.kres);
-        crate::residuals::dual_residual(
-            &self.lay,
-            &self.grad_t,
-            &self.gbar,
-            &t,
-            &mut gl[..self.lay.nw],
-        );
-        let mu = if self.opts.mu_strategy == crate::MuStrategy::Adaptive
-            && !self.adaptive.monotone_mode
-        {
-            0.0
-        } else {
-            self.mu
-        };
-        let e_trial = self.pd_error(&t.w, &t.zl, &t.zu, &gl[..self.lay.nw], &self.rc_t, mu);
-        let e_curr = self.pd_error(
-            &self.it.w,
-            &self.it.zl,
-            &self.it.zu,
-            &self.grad_lag,
-            &self.rc,
+        a_transpose_y(lay, &data.jac_struct, &data.jac_t, &t.y, &mut self.gbar);
+        dual_residual(lay, &data.grad_t, &self.gbar, t, &mut self.soft_grad_lag);
+        let mu = if free_mu { 0.0 } else { data.mu };
+        let e_trial = pd_error(lay, &t.w, &t.zl, &t.zu, &self.soft_grad_lag, &data.rc_t, mu);
+        let e_curr = pd_error(
+            lay,
+            &data.it.w,
+            &data.it.zl,
+            &data.it.zu,
+            &data.grad_lag,
+            &data.rc,
             mu,
         );
-        self.kres = gl;
-        self.d_aff = t;
         if e_trial <= SOFT_RESTO_PDERROR_REDUCTION * e_curr {
             Some(false)
         } else {
             None
         }
     }
+}
 
-    fn restore_newton_rhs_y(&mut self) {
-        for j in 0..self.lay.m {
-            self.rhs.y[j] = -self.rc[j];
+/// Largest dual step along `data.d` by the fraction-to-the-boundary rule.
+fn dual_alpha_max(data: &IterateData) -> f64 {
+    fraction_to_boundary_dual(
+        &data.lay,
+        &data.it.zl,
+        &data.it.zu,
+        &data.d.zl,
+        &data.d.zu,
+        data.tau,
+    )
+}
+
+/// Put the constraint part of the Newton right-hand side back after the
+/// second-order corrections replaced it.
+fn restore_newton_rhs_y(data: &IterateData, dir: &mut SearchDirection) {
+    for j in 0..data.lay.m {
+        dir.rhs.y[j] = -data.rc[j];
+    }
+}
+
+/// Average 1-norm primal-dual error at (w, y, z) with residuals `gl`
+/// (∇L) and `rc`, at barrier parameter μ.
+fn pd_error(
+    lay: &Layout,
+    w: &[f64],
+    zl: &[f64],
+    zu: &[f64],
+    gl: &[f64],
+    rc: &[f64],
+    mu: f64,
+) -> f64 {
+    let mut e = norm1(gl) + norm1(rc);
+    for i in 0..lay.nw {
+        if lay.has_lo[i] {
+            e += ((w[i] - lay.lo[i]) * zl[i] - mu).abs();
+        }
+        if lay.has_up[i] {
+            e += ((lay.up[i] - w[i]) * zu[i] - mu).abs();
         }
     }
+    e / ((lay.nw + lay.m + lay.n_lo + lay.n_up).max(1) as f64)
 }

@@ -2,8 +2,10 @@
 //! (`"%4d %14.7e %7.2e %7.2e %5.1f %7.2e %5s %7.2e %7.2e%c%3d"`, header every
 //! 10 rows, restoration rows marked with `r`) and the final summary.
 
+use crate::info::SolveInfo;
+use crate::iterate_data::IterateData;
 use crate::problem_data::ProblemData;
-use crate::solver::{Core, Shared};
+use crate::search_direction::SearchDirection;
 use crate::{IterationRecord, NlpProblem, Status};
 
 /// The table header (IPOPT's).
@@ -82,13 +84,50 @@ pub(crate) fn print_banner<P: NlpProblem + ?Sized>(pd: &ProblemData<'_, P>, n_fr
     println!();
 }
 
+/// The row of the current iterate of `data`: printed (header every 10
+/// rows) and recorded as `sh` asks.
+pub(crate) fn iteration_row(
+    sh: &mut SolveInfo,
+    data: &IterateData,
+    restoration: bool,
+) -> IterationRecord {
+    let rec = IterationRecord {
+        iter: sh.iter,
+        objective: data.report_obj,
+        inf_pr: data.report_inf_pr,
+        inf_du: data.last_error.1,
+        mu: data.mu,
+        d_norm: data.step.d_norm,
+        regularization: data.step.reg,
+        alpha_du: data.step.alpha_du,
+        alpha_pr: data.step.alpha_pr,
+        ls_trials: data.step.ls,
+        restoration,
+        tag: data.step.tag,
+    };
+    if sh.print {
+        if sh.rows_printed.is_multiple_of(10) {
+            println!("{HEADER}");
+        }
+        println!("{}", format_row(&rec));
+        sh.rows_printed += 1;
+    }
+    if sh.record {
+        sh.history.push(rec.clone());
+    }
+    rec
+}
+
+/// The final summary (IPOPT's): iterations, scaled and unscaled errors,
+/// evaluation counts, KKT statistics, timings, exit message.
 pub(crate) fn print_summary<P: NlpProblem + ?Sized>(
-    core: &Core,
+    data: &IterateData,
+    dir: &SearchDirection,
     pd: &ProblemData<'_, P>,
     status: Status,
-    sh: &Shared,
+    sh: &SolveInfo,
 ) {
-    let (e0, dual, primal, compl) = core.last_error;
+    let (e0, dual, primal, compl) = data.last_error;
     let df = pd.obj_scale;
     println!();
     println!("Number of Iterations....: {}", sh.iter);
@@ -96,8 +135,8 @@ pub(crate) fn print_summary<P: NlpProblem + ?Sized>(
     println!("                                   (scaled)                 (unscaled)");
     println!(
         "Objective...............: {:>24}  {:>24}",
-        fmt_e(core.f, 16),
-        fmt_e(core.report_obj, 16)
+        fmt_e(data.f, 16),
+        fmt_e(data.report_obj, 16)
     );
     println!(
         "Dual infeasibility......: {:>24}  {:>24}",
@@ -107,7 +146,7 @@ pub(crate) fn print_summary<P: NlpProblem + ?Sized>(
     println!(
         "Constraint violation....: {:>24}  {:>24}",
         fmt_e(primal, 16),
-        fmt_e(core.report_inf_pr, 16)
+        fmt_e(data.report_inf_pr, 16)
     );
     println!(
         "Complementarity.........: {:>24}  {:>24}",
@@ -117,7 +156,7 @@ pub(crate) fn print_summary<P: NlpProblem + ?Sized>(
     println!(
         "Overall NLP error.......: {:>24}  {:>24}",
         fmt_e(e0, 16),
-        fmt_e(e0.max(dual / df).max(core.report_inf_pr), 16)
+        fmt_e(e0.max(dual / df).max(data.report_inf_pr), 16)
     );
     println!();
     let c = &pd.counts;
@@ -143,11 +182,11 @@ pub(crate) fn print_summary<P: NlpProblem + ?Sized>(
     );
     println!(
         "KKT: dimension {}, LDL^T factorizations {}, delayed pivots {}, solves {}",
-        core.kkt.dim, core.kkt.n_factorizations, core.kkt.n_delayed, core.kkt.n_solves
+        dir.kkt.dim, dir.kkt.n_factorizations, dir.kkt.n_delayed, dir.kkt.n_solves
     );
     let total = sh.start.elapsed().as_secs_f64();
-    let fact = sh.t_factor + core.t_factor;
-    let solve = sh.t_solve + core.t_solve;
+    let fact = sh.t_factor + dir.t_factor;
+    let solve = sh.t_solve + dir.t_solve;
     println!(
         "Total seconds: {:.3} (evaluation {:.3}, symbolic {:.3}, factorization {:.3}, solve {:.3}, other {:.3})",
         total,

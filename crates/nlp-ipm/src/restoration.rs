@@ -2,8 +2,8 @@
 //! `RestoMinC_1Nrm`, `RestoIpoptNLP`, `RestoIterateInitializer`,
 //! `RestoConvCheck`).
 //!
-//! The restoration NLP, solved by a second [`Core`] with its own symbolic
-//! factorization:
+//! The restoration NLP, solved by a second run of the algorithm with its own
+//! symbolic factorization:
 //!
 //! ```text
 //! min  ρ Σ (p + n) + ζ/2 ‖D_R (x − x_R)‖²
@@ -16,13 +16,19 @@
 //! `required_infeasibility_reduction`; if instead it converges to a
 //! stationary point of the infeasibility that is not feasible, the problem is
 //! declared locally infeasible.
+//!
+//! [`RestorationPhase::begin`] builds the restoration NLP and its options,
+//! [`RestorationPhase::starting_point`] its first iterate; the algorithm runs
+//! on it, and [`RestorationPhase::conclude`] with [`return_to_original`]
+//! judge the outcome and map the result back.
 
-use crate::Status;
+use crate::convergence::RunExit;
 use crate::iterate::Layout;
-use crate::line_search::Filter;
+use crate::iterate_data::IterateData;
+use crate::line_search::{Filter, FilterLineSearch};
 use crate::problem_data::InnerNlp;
 use crate::residuals::{barrier_objective, norm_inf, norm1, primal_residual};
-use crate::solver::{Core, CoreExit, Shared};
+use crate::{MuStrategy, Options, Status};
 
 /// IPOPT `bound_mult_reset_threshold`.
 const BOUND_MULT_RESET_THRESHOLD: f64 = 1e3;
@@ -167,117 +173,133 @@ impl InnerNlp for RestoNlp<'_> {
     }
 }
 
-/// Run the restoration phase from the current iterate of `core`. On `Ok` the
-/// core holds a new iterate (evaluated) that is acceptable to its filter.
-pub(crate) fn run_restoration(
-    core: &mut Core,
-    nlp: &mut dyn InnerNlp,
-    sh: &mut Shared,
-    augment_filter: bool,
-) -> Result<(), Status> {
-    // At a (numerically) feasible point the restoration problem has nothing
-    // to restore: the line search failed for another reason.
-    if core.theta() <= core.opts.tol.min(core.opts.constr_viol_tol) * 1e-2 {
-        return Err(Status::RestorationFailed);
-    }
-    sh.iter += 1;
-    let lay = core.lay.clone();
-    let (n, m, md) = (lay.n, lay.m, lay.md);
-    let theta = core.theta();
-    let phi = barrier_objective(&lay, core.f, &core.it.w, core.mu);
-    // The current point goes into the filter before restoration starts
-    // (already done when the soft restoration phase started).
-    if augment_filter {
-        core.filter.add(theta, phi);
-    }
-    let rho = core.opts.resto_penalty_parameter;
-    let mu = core.mu;
-    let mu_r = mu.max(norm_inf(&core.rc));
-    let x_ref = core.it.w[..n].to_vec();
-    let dr2: Vec<f64> = x_ref
-        .iter()
-        .map(|v| 1.0 / v.abs().max(1.0).powi(2))
-        .collect();
-    let mut xl = lay.lo[..n].to_vec();
-    let mut xu = lay.up[..n].to_vec();
-    xl.extend(std::iter::repeat_n(0.0, 2 * m));
-    xu.extend(std::iter::repeat_n(f64::INFINITY, 2 * m));
-    // Constraint bounds as the original (current, possibly moved) slack bounds.
-    let mut gl = vec![0.0; m];
-    let mut gu = vec![0.0; m];
-    for j in 0..m {
-        let k = lay.slack_of[j];
-        if k == usize::MAX {
-            gl[j] = lay.eq_rhs[j];
-            gu[j] = lay.eq_rhs[j];
-        } else {
-            gl[j] = lay.lo[n + k];
-            gu[j] = lay.up[n + k];
+/// One restoration phase: the restoration NLP over the original one, the
+/// options of its solve, and what its starting point needs.
+pub(crate) struct RestorationPhase<'a> {
+    pub nlp: RestoNlp<'a>,
+    pub opts: Options,
+    /// μ_R = max(μ, ‖r_c‖∞): the restoration problem's initial μ.
+    mu_r: f64,
+    rho: f64,
+}
+
+impl<'a> RestorationPhase<'a> {
+    /// Set up the restoration phase at the current iterate `data` of `nlp`.
+    /// With `augment_filter` the current point goes into the filter of `ls`
+    /// first (it is there already when the soft restoration phase started).
+    /// `Err` at a (numerically) feasible point: there is nothing to restore,
+    /// the line search failed for another reason.
+    pub fn begin(
+        data: &IterateData,
+        ls: &mut FilterLineSearch,
+        opts: &Options,
+        nlp: &'a mut dyn InnerNlp,
+        augment_filter: bool,
+    ) -> Result<Self, Status> {
+        if data.theta() <= opts.tol.min(opts.constr_viol_tol) * 1e-2 {
+            return Err(Status::RestorationFailed);
         }
-    }
-    let nj = nlp.jac_structure().len();
-    let nh = nlp.hess_structure().len();
-    let mut jac_struct = nlp.jac_structure().to_vec();
-    for j in 0..m {
-        jac_struct.push((j, n + j));
-    }
-    for j in 0..m {
-        jac_struct.push((j, n + m + j));
-    }
-    let mut hess_struct = nlp.hess_structure().to_vec();
-    for i in 0..n {
-        hess_struct.push((i, i));
-    }
-    let kappa = core.opts.required_infeasibility_reduction;
-    let theta_target = (kappa * theta).max(core.opts.tol.min(core.opts.constr_viol_tol));
-    let mut rn = RestoNlp {
-        orig: nlp,
-        n,
-        m,
-        rho,
-        zeta: mu.sqrt(),
-        x_ref,
-        dr2,
-        xl,
-        xu,
-        gl,
-        gu,
-        jac_struct,
-        hess_struct,
-        nj,
-        nh,
-        orig_lay: lay.clone(),
-        orig_filter: core.filter.clone(),
-        orig_mu: mu,
-        theta_target,
-        w_orig: vec![0.0; lay.nw],
-        g_orig: vec![0.0; m],
-        rc_orig: vec![0.0; m],
-        last_theta: theta,
-        last_inf: norm_inf(&core.rc),
-        last_report: (core.report_obj, core.report_inf_pr),
-    };
-    let mut ropts = core.opts.clone();
-    ropts.mu_init = mu_r;
-    ropts.constr_mult_init_max = 0.0;
-    ropts.warm_start_init_point = false;
-    // The restoration problem always uses the monotone update: its μ starts
-    // at μ_R and follows the Fiacco–McCormick rule.
-    ropts.mu_strategy = crate::MuStrategy::Monotone;
-    let t = std::time::Instant::now();
-    let rcore = Core::new(&rn, ropts, true);
-    sh.t_symbolic += t.elapsed().as_secs_f64();
-    let mut rcore = match rcore {
-        Ok(c) => c,
-        Err(_) => return Err(Status::RestorationFailed),
-    };
-    // Starting point: x_R, p and n from the quadratic formula, the same slacks.
-    {
-        let nr = n + 2 * m;
-        let w = &mut rcore.it.w;
-        w[..n].copy_from_slice(&core.it.w[..n]);
+        let lay = &data.lay;
+        let (n, m) = (lay.n, lay.m);
+        let theta = data.theta();
+        let phi = barrier_objective(lay, data.f, &data.it.w, data.mu);
+        if augment_filter {
+            ls.filter.add(theta, phi);
+        }
+        let rho = opts.resto_penalty_parameter;
+        let mu = data.mu;
+        let mu_r = mu.max(norm_inf(&data.rc));
+        let x_ref = data.it.w[..n].to_vec();
+        let dr2: Vec<f64> = x_ref
+            .iter()
+            .map(|v| 1.0 / v.abs().max(1.0).powi(2))
+            .collect();
+        let mut xl = lay.lo[..n].to_vec();
+        let mut xu = lay.up[..n].to_vec();
+        xl.extend(std::iter::repeat_n(0.0, 2 * m));
+        xu.extend(std::iter::repeat_n(f64::INFINITY, 2 * m));
+        // Constraint bounds as the original (current, possibly moved) slack bounds.
+        let mut gl = vec![0.0; m];
+        let mut gu = vec![0.0; m];
         for j in 0..m {
-            let c = core.rc[j];
+            let k = lay.slack_of[j];
+            if k == usize::MAX {
+                gl[j] = lay.eq_rhs[j];
+                gu[j] = lay.eq_rhs[j];
+            } else {
+                gl[j] = lay.lo[n + k];
+                gu[j] = lay.up[n + k];
+            }
+        }
+        let nj = nlp.jac_structure().len();
+        let nh = nlp.hess_structure().len();
+        let mut jac_struct = nlp.jac_structure().to_vec();
+        for j in 0..m {
+            jac_struct.push((j, n + j));
+        }
+        for j in 0..m {
+            jac_struct.push((j, n + m + j));
+        }
+        let mut hess_struct = nlp.hess_structure().to_vec();
+        for i in 0..n {
+            hess_struct.push((i, i));
+        }
+        let kappa = opts.required_infeasibility_reduction;
+        let theta_target = (kappa * theta).max(opts.tol.min(opts.constr_viol_tol));
+        let rn = RestoNlp {
+            orig: nlp,
+            n,
+            m,
+            rho,
+            zeta: mu.sqrt(),
+            x_ref,
+            dr2,
+            xl,
+            xu,
+            gl,
+            gu,
+            jac_struct,
+            hess_struct,
+            nj,
+            nh,
+            orig_lay: lay.clone(),
+            orig_filter: ls.filter.clone(),
+            orig_mu: mu,
+            theta_target,
+            w_orig: vec![0.0; lay.nw],
+            g_orig: vec![0.0; m],
+            rc_orig: vec![0.0; m],
+            last_theta: theta,
+            last_inf: norm_inf(&data.rc),
+            last_report: (data.report_obj, data.report_inf_pr),
+        };
+        let mut ropts = opts.clone();
+        ropts.mu_init = mu_r;
+        ropts.constr_mult_init_max = 0.0;
+        ropts.warm_start_init_point = false;
+        // The restoration problem always uses the monotone update: its μ starts
+        // at μ_R and follows the Fiacco–McCormick rule.
+        ropts.mu_strategy = MuStrategy::Monotone;
+        Ok(Self {
+            nlp: rn,
+            opts: ropts,
+            mu_r,
+            rho,
+        })
+    }
+
+    /// Starting point of the restoration problem in `resto`: x_R, p and n
+    /// from the quadratic formula, the same slacks, bound multipliers capped
+    /// at ρ, y = 0.
+    pub fn starting_point(&self, orig: &IterateData, resto: &mut IterateData) {
+        let lay = &orig.lay;
+        let (n, m, md) = (lay.n, lay.m, lay.md);
+        let (mu_r, rho) = (self.mu_r, self.rho);
+        let nr = n + 2 * m;
+        let w = &mut resto.it.w;
+        w[..n].copy_from_slice(&orig.it.w[..n]);
+        for j in 0..m {
+            let c = orig.rc[j];
             let a = mu_r / (2.0 * rho) - 0.5 * c;
             let nn = a + (a * a + mu_r * c / (2.0 * rho)).max(0.0).sqrt();
             let nn = nn.max(1e-300);
@@ -285,108 +307,107 @@ pub(crate) fn run_restoration(
             w[n + j] = pp;
             w[n + m + j] = nn;
         }
-        w[nr..nr + md].copy_from_slice(&core.it.w[n..]);
-        let rl = &rcore.lay;
+        w[nr..nr + md].copy_from_slice(&orig.it.w[n..]);
+        let rl = &resto.lay;
+        let rit = &mut resto.it;
         for i in 0..n {
-            rcore.it.zl[i] = if rl.has_lo[i] {
-                core.it.zl[i].min(rho)
+            rit.zl[i] = if rl.has_lo[i] {
+                orig.it.zl[i].min(rho)
             } else {
                 0.0
             };
-            rcore.it.zu[i] = if rl.has_up[i] {
-                core.it.zu[i].min(rho)
+            rit.zu[i] = if rl.has_up[i] {
+                orig.it.zu[i].min(rho)
             } else {
                 0.0
             };
         }
         for i in n..nr {
-            rcore.it.zl[i] = mu_r / rcore.it.w[i];
-            rcore.it.zu[i] = 0.0;
+            rit.zl[i] = mu_r / rit.w[i];
+            rit.zu[i] = 0.0;
         }
         for k in 0..md {
             let (ri, oi) = (nr + k, n + k);
-            rcore.it.zl[ri] = if rl.has_lo[ri] {
-                core.it.zl[oi].min(rho)
+            rit.zl[ri] = if rl.has_lo[ri] {
+                orig.it.zl[oi].min(rho)
             } else {
                 0.0
             };
-            rcore.it.zu[ri] = if rl.has_up[ri] {
-                core.it.zu[oi].min(rho)
+            rit.zu[ri] = if rl.has_up[ri] {
+                orig.it.zu[oi].min(rho)
             } else {
                 0.0
             };
         }
-        rcore.it.y.iter_mut().for_each(|v| *v = 0.0);
+        rit.y.iter_mut().for_each(|v| *v = 0.0);
     }
-    let init = rcore.initialize_given(&mut rn);
-    let exit = match init {
-        Ok(()) => {
-            rcore.info.tag = 'R';
-            rcore.run(&mut rn, sh)
-        }
-        Err(_) => CoreExit::Finished(Status::RestorationFailed),
-    };
-    sh.t_factor += rcore.t_factor;
-    sh.t_solve += rcore.t_solve;
-    let last_inf = rn.last_inf;
-    drop(rn);
-    let feasible_threshold = 1e2 * core.opts.tol;
-    let outcome: Result<(), Status> = match exit {
-        CoreExit::RestoSuccess => Ok(()),
-        CoreExit::Finished(Status::Success)
-        | CoreExit::Finished(Status::Acceptable)
-        | CoreExit::Finished(Status::StepTooSmall) => {
-            if last_inf > feasible_threshold {
-                Err(Status::Infeasible)
-            } else {
-                // Feasible, but not acceptable to the filter: restart it.
-                core.reset_line_search();
-                Ok(())
+
+    /// Judge how the restoration run ended. A converged restoration problem
+    /// whose point is still infeasible means local infeasibility; a feasible
+    /// one that the filter does not accept restarts the filter of `ls`.
+    pub fn conclude(
+        self,
+        exit: RunExit,
+        ls: &mut FilterLineSearch,
+        opts: &Options,
+    ) -> Result<(), Status> {
+        let last_inf = self.nlp.last_inf;
+        drop(self);
+        let feasible_threshold = 1e2 * opts.tol;
+        match exit {
+            RunExit::RestoSuccess => Ok(()),
+            RunExit::Finished(Status::Success)
+            | RunExit::Finished(Status::Acceptable)
+            | RunExit::Finished(Status::StepTooSmall) => {
+                if last_inf > feasible_threshold {
+                    Err(Status::Infeasible)
+                } else {
+                    // Feasible, but not acceptable to the filter: restart it.
+                    ls.reset();
+                    Ok(())
+                }
             }
+            RunExit::Finished(
+                st @ (Status::MaxIterations
+                | Status::MaxWallTime
+                | Status::UserStop
+                | Status::InvalidNumber
+                | Status::Diverging),
+            ) => Err(st),
+            RunExit::Finished(_) => Err(Status::RestorationFailed),
         }
-        CoreExit::Finished(
-            st @ (Status::MaxIterations
-            | Status::MaxWallTime
-            | Status::UserStop
-            | Status::InvalidNumber
-            | Status::Diverging),
-        ) => Err(st),
-        CoreExit::Finished(_) => Err(Status::RestorationFailed),
-    };
-    // Back to the original problem.
+    }
+}
+
+/// Back to the original problem: x, the slacks and the bound multipliers
+/// of the restoration iterate `resto` into `data` (the bound multipliers
+/// reset to `bound_mult_init_val` if any exceeds 1e3), y = 0. The caller
+/// evaluates the new point.
+pub(crate) fn return_to_original(resto: &IterateData, data: &mut IterateData, opts: &Options) {
+    let lay = &data.lay;
+    let (n, m, md) = (lay.n, lay.m, lay.md);
     let nr = n + 2 * m;
-    core.it.w[..n].copy_from_slice(&rcore.it.w[..n]);
-    core.it.w[n..].copy_from_slice(&rcore.it.w[nr..nr + md]);
+    let (it, rit) = (&mut data.it, &resto.it);
+    it.w[..n].copy_from_slice(&rit.w[..n]);
+    it.w[n..].copy_from_slice(&rit.w[nr..nr + md]);
     let mut zmax = 0.0f64;
     for i in 0..n {
-        core.it.zl[i] = rcore.it.zl[i];
-        core.it.zu[i] = rcore.it.zu[i];
+        it.zl[i] = rit.zl[i];
+        it.zu[i] = rit.zu[i];
     }
     for k in 0..md {
-        core.it.zl[n + k] = rcore.it.zl[nr + k];
-        core.it.zu[n + k] = rcore.it.zu[nr + k];
+        it.zl[n + k] = rit.zl[nr + k];
+        it.zu[n + k] = rit.zu[nr + k];
     }
     for i in 0..lay.nw {
-        zmax = zmax.max(core.it.zl[i]).max(core.it.zu[i]);
+        zmax = zmax.max(it.zl[i]).max(it.zu[i]);
     }
     if zmax > BOUND_MULT_RESET_THRESHOLD {
-        let z0 = core.opts.bound_mult_init_val;
+        let z0 = opts.bound_mult_init_val;
         for i in 0..lay.nw {
-            core.it.zl[i] = if lay.has_lo[i] { z0 } else { 0.0 };
-            core.it.zu[i] = if lay.has_up[i] { z0 } else { 0.0 };
+            it.zl[i] = if lay.has_lo[i] { z0 } else { 0.0 };
+            it.zu[i] = if lay.has_up[i] { z0 } else { 0.0 };
         }
     }
-    core.it.y.iter_mut().for_each(|v| *v = 0.0);
-    if !core.evaluate_current(nlp) {
-        return Err(outcome.err().unwrap_or(Status::RestorationFailed));
-    }
-    outcome?;
-    core.info = rcore.info;
-    core.info.tag = 'r';
-    core.wd.shortened = 0;
-    core.wd.active = false;
-    // Iterations of the restoration phase were counted by the resto core;
-    // the caller adds one for the step that returns to the original problem.
-    sh.iter = sh.iter.saturating_sub(1);
-    Ok(())
+    it.y.iter_mut().for_each(|v| *v = 0.0);
 }
