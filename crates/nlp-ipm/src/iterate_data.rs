@@ -8,10 +8,7 @@
 use crate::info::StepInfo;
 use crate::iterate::{Iterate, Layout};
 use crate::problem_data::InnerNlp;
-use crate::residuals::{
-    a_transpose_y, barrier_objective, complementarity_inf, dual_residual, error_scaling, norm_inf,
-    norm1, primal_residual,
-};
+use crate::residuals::{Residuals, barrier_objective, norm1, primal_residual};
 
 /// κ_Σ of the bound-multiplier safeguard (paper Eq. (16)).
 const KAPPA_SIGMA: f64 = 1e10;
@@ -30,10 +27,8 @@ pub(crate) struct IterateData {
     pub g: Vec<f64>,
     pub jac: Vec<f64>,
     pub hess: Vec<f64>,
-    /// Residuals at the current iterate: r_c, Aᵀy and ∇L.
-    pub rc: Vec<f64>,
-    pub aty: Vec<f64>,
-    pub grad_lag: Vec<f64>,
+    /// Residuals at the current iterate.
+    pub res: Residuals,
     /// Search direction.
     pub d: Iterate,
     /// Trial point of the line search and its evaluations.
@@ -77,9 +72,7 @@ impl IterateData {
             g: vec![0.0; m],
             jac: vec![0.0; nj],
             hess: vec![0.0; nh],
-            rc: vec![0.0; m],
-            aty: vec![0.0; nw],
-            grad_lag: vec![0.0; nw],
+            res: Residuals::zeros(nw, m),
             d: Iterate::zeros(nw, m),
             w_t: vec![0.0; nw],
             f_t: 0.0,
@@ -103,35 +96,24 @@ impl IterateData {
 
     /// Recompute r_c, Aᵀy and ∇L at the current iterate.
     pub fn update_residuals(&mut self) {
-        primal_residual(&self.lay, &self.g, &self.it.w, &mut self.rc);
-        a_transpose_y(
+        self.res.update(
             &self.lay,
             &self.jac_struct,
             &self.jac,
-            &self.it.y,
-            &mut self.aty,
-        );
-        dual_residual(
-            &self.lay,
             &self.grad_f,
-            &self.aty,
+            &self.g,
             &self.it,
-            &mut self.grad_lag,
         );
     }
 
     /// (E_μ, dual inf, primal inf, complementarity) at the current iterate.
     pub fn opt_error(&self, mu: f64) -> (f64, f64, f64, f64) {
-        let (sd, sc) = error_scaling(&self.lay, &self.it);
-        let dual = norm_inf(&self.grad_lag);
-        let primal = norm_inf(&self.rc);
-        let compl = complementarity_inf(&self.lay, &self.it, mu);
-        ((dual / sd).max(primal).max(compl / sc), dual, primal, compl)
+        self.res.optimality_error(&self.lay, &self.it, mu)
     }
 
     /// Constraint violation θ (1-norm) at the current iterate.
     pub fn theta(&self) -> f64 {
-        norm1(&self.rc)
+        self.res.theta()
     }
 
     /// Barrier objective φ_μ at the current iterate.
@@ -154,7 +136,7 @@ impl IterateData {
 
     /// Unscaled objective and violation of the current iterate.
     pub fn refresh_report(&mut self, nlp: &mut dyn InnerNlp) {
-        let (o, v) = nlp.report(&self.it.w[..self.lay.n], self.f, &self.rc);
+        let (o, v) = nlp.report(&self.it.w[..self.lay.n], self.f, &self.res.rc);
         self.report_obj = o;
         self.report_inf_pr = v;
     }

@@ -591,7 +591,7 @@ impl FilterLineSearch {
         let mut theta_trial = theta_trial0;
         let mut theta_old = 0.0;
         let mut alpha_soc = alpha;
-        self.rc_soc.copy_from_slice(&data.rc);
+        self.rc_soc.copy_from_slice(&data.res.rc);
         // The Newton right-hand side is still in `dir.rhs` except for the
         // constraint part, which is replaced below.
         let mut count = 0;
@@ -683,8 +683,8 @@ impl FilterLineSearch {
             &data.it.w,
             &data.it.zl,
             &data.it.zu,
-            &data.grad_lag,
-            &data.rc,
+            &data.res.grad_lag,
+            &data.res.rc,
             mu,
         );
         if e_trial <= SOFT_RESTO_PDERROR_REDUCTION * e_curr {
@@ -711,7 +711,7 @@ fn dual_alpha_max(data: &IterateData) -> f64 {
 /// second-order corrections replaced it.
 fn restore_newton_rhs_y(data: &IterateData, dir: &mut SearchDirection) {
     for j in 0..data.lay.m {
-        dir.rhs.y[j] = -data.rc[j];
+        dir.rhs.y[j] = -data.res.rc[j];
     }
 }
 

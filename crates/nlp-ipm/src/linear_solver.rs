@@ -2,12 +2,12 @@
 //! factorization (Clarabel's `DirectLDLSolver`, IPOPT's
 //! `SparseSymLinearSolverInterface`).
 //!
-//! [`crate::kkt::Kkt`] owns the matrix pattern, the fill-reducing ordering
-//! and the values; a [`SymmetricIndefiniteSolver`] only sees the permuted
+//! The KKT system (`kkt.rs`) owns the matrix pattern, the fill-reducing
+//! ordering and the values; a [`SymmetricIndefiniteSolver`] only sees the permuted
 //! upper triangle of a fixed pattern (given to its constructor), factors it
 //! numerically, reports the inertia and solves. Any factorization with that
 //! interface (multifrontal, supernodal, an external MA57/MUMPS binding) can
-//! be plugged in through [`crate::kkt::Kkt::with_solver`].
+//! be plugged in through `Kkt::with_solver`.
 
 /// Inertia of a factorized matrix: counts of positive, negative and zero pivots.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -267,7 +267,7 @@ impl AdaptiveMuUpdate {
         let (lay, it) = (&data.lay, &data.it);
         let rhs = &mut dir.rhs;
         for i in 0..lay.nw {
-            rhs.w[i] = -data.grad_lag[i];
+            rhs.w[i] = -data.res.grad_lag[i];
             rhs.zl[i] = if lay.has_lo[i] {
                 -(it.w[i] - lay.lo[i]) * it.zl[i]
             } else {
@@ -280,7 +280,7 @@ impl AdaptiveMuUpdate {
             };
         }
         for j in 0..lay.m {
-            rhs.y[j] = -data.rc[j];
+            rhs.y[j] = -data.res.rc[j];
         }
         let _ = dir.solve_with_refinement(data);
         self.d_aff.copy_from(&dir.sol);
@@ -381,8 +381,8 @@ impl AdaptiveMuUpdate {
                 (mu_aff / avg).max(0.0).powi(3).min(SIGMA_MAX)
             }
             MuOracle::QualityFunction => {
-                let dual_sq: f64 = data.grad_lag.iter().map(|v| v * v).sum();
-                let primal_sq: f64 = data.rc.iter().map(|v| v * v).sum();
+                let dual_sq: f64 = data.res.grad_lag.iter().map(|v| v * v).sum();
+                let primal_sq: f64 = data.res.rc.iter().map(|v| v * v).sum();
                 let q1 = self.quality(data, 1.0, dual_sq, primal_sq);
                 let s1m = 1.0 - SECTION_SIGMA_TOL.max(1e-4);
                 let q1m = self.quality(data, s1m, dual_sq, primal_sq);

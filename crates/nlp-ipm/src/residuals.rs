@@ -1,5 +1,6 @@
 //! Residuals of the perturbed KKT conditions and IPOPT's scaled optimality
-//! error E_μ (Wächter & Biegler 2006, Eq. (5)–(6)).
+//! error E_μ (Wächter & Biegler 2006, Eq. (5)–(6)): the [`Residuals`] of an
+//! iterate and the vector kernels they are built from.
 
 use crate::iterate::{Iterate, Layout};
 
@@ -188,4 +189,54 @@ pub(crate) fn error_scaling(lay: &Layout, it: &Iterate) -> (f64, f64) {
         (zsum / nb as f64).max(S_MAX) / S_MAX
     };
     (sd, sc)
+}
+
+/// The KKT residuals at one iterate: r_c, Aᵀy and ∇L.
+#[derive(Clone, Debug)]
+pub(crate) struct Residuals {
+    /// Primal residual r_c (length m).
+    pub rc: Vec<f64>,
+    /// Aᵀy (length nw).
+    pub aty: Vec<f64>,
+    /// Dual residual ∇_w L without damping (length nw).
+    pub grad_lag: Vec<f64>,
+}
+
+impl Residuals {
+    pub fn zeros(nw: usize, m: usize) -> Self {
+        Self {
+            rc: vec![0.0; m],
+            aty: vec![0.0; nw],
+            grad_lag: vec![0.0; nw],
+        }
+    }
+
+    /// Recompute the residuals at `it` from the evaluations ∇f, g and J.
+    pub fn update(
+        &mut self,
+        lay: &Layout,
+        jac_struct: &[(usize, usize)],
+        jac: &[f64],
+        grad_f: &[f64],
+        g: &[f64],
+        it: &Iterate,
+    ) {
+        primal_residual(lay, g, &it.w, &mut self.rc);
+        a_transpose_y(lay, jac_struct, jac, &it.y, &mut self.aty);
+        dual_residual(lay, grad_f, &self.aty, it, &mut self.grad_lag);
+    }
+
+    /// (E_μ, dual inf, primal inf, complementarity) at `it`.
+    pub fn optimality_error(&self, lay: &Layout, it: &Iterate, mu: f64) -> (f64, f64, f64, f64) {
+        let (sd, sc) = error_scaling(lay, it);
+        let dual = norm_inf(&self.grad_lag);
+        let primal = norm_inf(&self.rc);
+        let compl = complementarity_inf(lay, it, mu);
+        ((dual / sd).max(primal).max(compl / sc), dual, primal, compl)
+    }
+
+    /// Constraint violation θ (1-norm).
+    pub fn theta(&self) -> f64 {
+        norm1(&self.rc)
+    }
 }

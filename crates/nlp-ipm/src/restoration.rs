@@ -208,7 +208,7 @@ impl<'a> RestorationPhase<'a> {
         }
         let rho = opts.resto_penalty_parameter;
         let mu = data.mu;
-        let mu_r = mu.max(norm_inf(&data.rc));
+        let mu_r = mu.max(norm_inf(&data.res.rc));
         let x_ref = data.it.w[..n].to_vec();
         let dr2: Vec<f64> = x_ref
             .iter()
@@ -270,7 +270,7 @@ impl<'a> RestorationPhase<'a> {
             g_orig: vec![0.0; m],
             rc_orig: vec![0.0; m],
             last_theta: theta,
-            last_inf: norm_inf(&data.rc),
+            last_inf: norm_inf(&data.res.rc),
             last_report: (data.report_obj, data.report_inf_pr),
         };
         let mut ropts = opts.clone();
@@ -299,7 +299,7 @@ impl<'a> RestorationPhase<'a> {
         let w = &mut resto.it.w;
         w[..n].copy_from_slice(&orig.it.w[..n]);
         for j in 0..m {
-            let c = orig.rc[j];
+            let c = orig.res.rc[j];
             let a = mu_r / (2.0 * rho) - 0.5 * c;
             let nn = a + (a * a + mu_r * c / (2.0 * rho)).max(0.0).sqrt();
             let nn = nn.max(1e-300);

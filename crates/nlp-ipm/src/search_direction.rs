@@ -100,7 +100,7 @@ impl SearchDirection {
     pub fn newton_rhs(&mut self, data: &IterateData) {
         let (lay, it, mu) = (&data.lay, &data.it, data.mu);
         for i in 0..lay.nw {
-            self.rhs.w[i] = -(data.grad_lag[i] + damping(lay, i, mu));
+            self.rhs.w[i] = -(data.res.grad_lag[i] + damping(lay, i, mu));
             self.rhs.zl[i] = if lay.has_lo[i] {
                 mu - (it.w[i] - lay.lo[i]) * it.zl[i]
             } else {
@@ -113,7 +113,7 @@ impl SearchDirection {
             };
         }
         for j in 0..lay.m {
-            self.rhs.y[j] = -data.rc[j];
+            self.rhs.y[j] = -data.res.rc[j];
         }
     }
 

@@ -435,7 +435,7 @@ fn build_result<P: NlpProblem + ?Sized>(
         &data.it.zu[..n],
     );
     let (f, g) = pd.eval_unscaled(&data.it.w[..n]);
-    let viol = InnerNlp::report(pd, &data.it.w[..n], data.f, &data.rc).1;
+    let viol = InnerNlp::report(pd, &data.it.w[..n], data.f, &data.res.rc).1;
     SolveResult {
         status,
         x,
