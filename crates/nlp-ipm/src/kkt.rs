@@ -59,7 +59,7 @@ pub(crate) struct Kkt {
     row_of: Vec<usize>,
     /// Column pointers of the stored (permuted, upper) triangle.
     col_ptr_v: Vec<usize>,
-    /// Fill-reducing permutation: permuted index i holds original amd_fwd[i].
+    /// Fill-reducing permutation: permuted index i holds original `amd_fwd[i]`.
     amd_fwd: Vec<usize>,
     /// Permuted-order work vectors (solve, mat-vec).
     work: Vec<f64>,

@@ -164,6 +164,7 @@ pub(crate) struct AdaptiveMuUpdate {
 }
 
 impl AdaptiveMuUpdate {
+    /// Free mode, empty progress filter, workspace for `data`'s problem.
     fn new(data: &IterateData) -> Self {
         let (nw, m) = (data.lay.nw, data.lay.m);
         Self {
@@ -190,6 +191,7 @@ impl AdaptiveMuUpdate {
             .all(|&(fe, te)| f <= fe || th <= te)
     }
 
+    /// Add the current (f, θ) to the progress filter.
     fn remember_accepted(&mut self, data: &IterateData) {
         let (f, th) = (data.f, data.theta());
         let flt = &mut self.progress_filter;

@@ -71,6 +71,7 @@ pub(crate) fn status_message(s: Status) -> &'static str {
     }
 }
 
+/// The problem statistics printed before the table.
 pub(crate) fn print_banner<P: NlpProblem + ?Sized>(pd: &ProblemData<'_, P>, n_free: usize) {
     println!("nlp-ipm: interior-point filter line-search solver (Wächter & Biegler 2006)");
     println!(

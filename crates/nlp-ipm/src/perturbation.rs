@@ -33,6 +33,8 @@ const KAPPA_C: f64 = 0.25;
 const DEGEN_ITERS_MAX: usize = 3;
 
 impl Perturbation {
+    /// No perturbation yet; `always_cd` is `perturb_always_cd`, `predict`
+    /// is `predict_singular_first_trial`.
     pub fn new(always_cd: bool, predict: bool) -> Self {
         Self {
             dw: 0.0,
@@ -48,6 +50,7 @@ impl Perturbation {
             predicted: false,
         }
     }
+    /// δ_c = δ̄_c μ^κ_c.
     pub fn delta_cd(&self) -> f64 {
         DC_BAR * self.mu.powf(KAPPA_C)
     }

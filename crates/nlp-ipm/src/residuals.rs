@@ -203,6 +203,7 @@ pub(crate) struct Residuals {
 }
 
 impl Residuals {
+    /// Zeroed residuals for nw primal variables and m constraints.
     pub fn zeros(nw: usize, m: usize) -> Self {
         Self {
             rc: vec![0.0; m],

@@ -41,6 +41,7 @@ pub(crate) struct SearchDirection {
     pub t_solve: f64,
 }
 
+/// Which full right-hand side [`SearchDirection::reduced_solve`] reads.
 #[derive(Clone, Copy)]
 enum Which {
     Rhs,
@@ -298,6 +299,7 @@ impl SearchDirection {
     }
 }
 
+/// Max-norm over all four parts of `v`.
 fn it_norm_inf(v: &Iterate) -> f64 {
     norm_inf(&v.w)
         .max(norm_inf(&v.y))
@@ -305,6 +307,7 @@ fn it_norm_inf(v: &Iterate) -> f64 {
         .max(norm_inf(&v.zu))
 }
 
+/// Every entry of `v` is finite.
 fn it_all_finite(v: &Iterate) -> bool {
     v.w.iter()
         .chain(v.y.iter())
@@ -313,6 +316,7 @@ fn it_all_finite(v: &Iterate) -> bool {
         .all(|a| a.is_finite())
 }
 
+/// a += b.
 fn add_into(a: &mut Iterate, b: &Iterate) {
     for (x, y) in a.w.iter_mut().zip(&b.w) {
         *x += y;

@@ -370,6 +370,8 @@ pub(crate) fn solve_impl<P: NlpProblem + ?Sized>(
     Ok(build_result(&mut alg, &mut pd, status, &sh))
 }
 
+/// The timings of the solve; `alg_t` is the main algorithm's
+/// (factorization, solve) time.
 fn timings<P: NlpProblem + ?Sized>(
     pd: &ProblemData<'_, P>,
     sh: &SolveInfo,
@@ -386,6 +388,7 @@ fn timings<P: NlpProblem + ?Sized>(
     }
 }
 
+/// The result of a solve that ended before the algorithm ran, at `x0`.
 fn trivial_result<P: NlpProblem + ?Sized>(
     pd: &mut ProblemData<'_, P>,
     x0: &[f64],
@@ -418,6 +421,7 @@ fn trivial_result<P: NlpProblem + ?Sized>(
     }
 }
 
+/// The result at the algorithm's final iterate, unscaled.
 fn build_result<P: NlpProblem + ?Sized>(
     alg: &mut Algorithm,
     pd: &mut ProblemData<'_, P>,
