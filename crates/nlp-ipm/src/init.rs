@@ -6,7 +6,6 @@
 //! `constr_mult_init_max`). A warm start uses the user's multipliers.
 
 use crate::iterate_data::IterateData;
-use crate::kkt::FactorOutcome;
 use crate::problem_data::InnerNlp;
 use crate::residuals::norm_inf;
 use crate::search_direction::SearchDirection;
@@ -109,42 +108,20 @@ impl IterateInitializer<'_> {
         Ok(())
     }
 
-    /// y = argmin ‖∇f + Aᵀy − z_L + z_U‖₂ via [[I, Aᵀ],[A, 0]] (same pattern as
-    /// the KKT matrix); y = 0 if that fails or ‖y‖∞ > constr_mult_init_max.
+    /// y = argmin ‖∇f + Aᵀy − z_L + z_U‖₂
+    /// ([`SearchDirection::least_squares_multipliers`]); y = 0 if that
+    /// fails or ‖y‖∞ > constr_mult_init_max.
     fn least_squares_multipliers(&self, data: &mut IterateData, dir: &mut SearchDirection) {
-        let lay = &data.lay;
         data.it.y.iter_mut().for_each(|v| *v = 0.0);
-        if lay.m == 0 || self.opts.constr_mult_init_max <= 0.0 {
+        let max = self.opts.constr_mult_init_max;
+        if data.lay.m == 0 || max <= 0.0 {
             return;
         }
-        let nw = lay.nw;
-        for v in dir.sigma.iter_mut() {
-            *v = 1.0;
-        }
-        let kkt = &mut dir.kkt;
-        kkt.fill(None, &data.jac, &dir.sigma, 0.0, 0.0);
-        if kkt.factor() != FactorOutcome::Ok {
-            return;
-        }
-        // A pivot at round-off level relative to the largest one: the
-        // system is singular (IPOPT's least-squares multipliers fail then).
-        if kkt.min_pivot <= 1e-12 * kkt.max_pivot {
-            kkt.have_factor = false;
-            return;
-        }
-        let kv = &mut dir.kv;
-        for i in 0..nw {
-            let gf = if i < lay.n { data.grad_f[i] } else { 0.0 };
-            kv[i] = -(gf - data.it.zl[i] + data.it.zu[i]);
-        }
-        for j in 0..lay.m {
-            kv[nw + j] = 0.0;
-        }
-        kkt.solve_in_place(kv);
-        let y = &kv[nw..];
-        if y.iter().all(|v| v.is_finite()) && norm_inf(y) <= self.opts.constr_mult_init_max {
+        if let Some(y) = dir.least_squares_multipliers(data)
+            && y.iter().all(|v| v.is_finite())
+            && norm_inf(y) <= max
+        {
             data.it.y.copy_from_slice(y);
         }
-        kkt.have_factor = false;
     }
 }

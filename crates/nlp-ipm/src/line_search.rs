@@ -570,7 +570,7 @@ impl FilterLineSearch {
         data.jac.copy_from_slice(&wd.jac);
         data.update_residuals();
         // The factorization belongs to the abandoned point: no SOC from it.
-        dir.kkt.have_factor = false;
+        dir.discard_factorization();
     }
 
     /// Second-order corrections (at most `max_soc`), each tested with the
@@ -585,7 +585,7 @@ impl FilterLineSearch {
         alpha: f64,
         theta_trial0: f64,
     ) -> Option<(f64, f64)> {
-        if !dir.kkt.have_factor {
+        if !dir.has_factorization() {
             return None;
         }
         let mut theta_trial = theta_trial0;

@@ -181,9 +181,10 @@ pub(crate) fn print_summary<P: NlpProblem + ?Sized>(
         "Number of Lagrangian Hessian evaluations             = {}",
         c.hessian
     );
+    let kkt = dir.kkt();
     println!(
         "KKT: dimension {}, LDL^T factorizations {}, delayed pivots {}, solves {}",
-        dir.kkt.dim, dir.kkt.n_factorizations, dir.kkt.n_delayed, dir.kkt.n_solves
+        kkt.dim, kkt.n_factorizations, kkt.n_delayed, kkt.n_solves
     );
     let total = sh.start.elapsed().as_secs_f64();
     let fact = sh.t_factor + dir.t_factor;

@@ -21,18 +21,21 @@ const RESIDUAL_IMPROVEMENT_FACTOR: f64 = 0.999999999;
 
 /// The KKT system, its inertia correction and the full-system vectors.
 pub(crate) struct SearchDirection {
-    pub kkt: Kkt,
-    pub pert: Perturbation,
+    kkt: Kkt,
+    pert: Perturbation,
     /// Σ = Z_L (W−L)⁻¹ + Z_U (U−W)⁻¹ of the current iterate.
-    pub sigma: Vec<f64>,
-    /// Right-hand side of the full system and its solution.
+    sigma: Vec<f64>,
+    /// Right-hand side of the full system and its solution: strategies
+    /// that solve with the current factorization (second-order correction,
+    /// μ oracle) write `rhs`, call [`SearchDirection::solve_with_refinement`]
+    /// and read `sol`.
     pub rhs: Iterate,
     pub sol: Iterate,
     /// Residual and correction of the iterative refinement.
     res: Iterate,
     corr: Iterate,
     /// Augmented-system vectors (length `kkt.dim`).
-    pub kv: Vec<f64>,
+    kv: Vec<f64>,
     kres: Vec<f64>,
     min_refinement_steps: usize,
     max_refinement_steps: usize,
@@ -287,6 +290,58 @@ impl SearchDirection {
         true
     }
 
+    /// The KKT system (for its statistics).
+    pub fn kkt(&self) -> &Kkt {
+        &self.kkt
+    }
+
+    /// δ_w of the last inertia correction.
+    pub fn regularization(&self) -> f64 {
+        self.pert.dw
+    }
+
+    /// A factorization of the current iterate's matrix is available.
+    pub fn has_factorization(&self) -> bool {
+        self.kkt.have_factor
+    }
+
+    /// Forget the factorization (it belongs to an abandoned iterate).
+    pub fn discard_factorization(&mut self) {
+        self.kkt.have_factor = false;
+    }
+
+    /// Least-squares multipliers y = argmin ‖∇f + Aᵀy − z_L + z_U‖₂ at the
+    /// iterate of `data`, from [[I, Aᵀ],[A, 0]] (the KKT pattern with W = 0
+    /// and Σ = I). `None` if that matrix is singular: wrong inertia, or a
+    /// pivot at round-off level relative to the largest one (IPOPT's
+    /// least-squares multipliers fail then). The factorization is discarded
+    /// afterwards.
+    pub fn least_squares_multipliers(&mut self, data: &IterateData) -> Option<&[f64]> {
+        let lay = &data.lay;
+        let nw = lay.nw;
+        for v in self.sigma.iter_mut() {
+            *v = 1.0;
+        }
+        self.kkt.fill(None, &data.jac, &self.sigma, 0.0, 0.0);
+        if self.kkt.factor() != FactorOutcome::Ok {
+            return None;
+        }
+        if self.kkt.min_pivot <= 1e-12 * self.kkt.max_pivot {
+            self.kkt.have_factor = false;
+            return None;
+        }
+        for i in 0..nw {
+            let gf = if i < lay.n { data.grad_f[i] } else { 0.0 };
+            self.kv[i] = -(gf - data.it.zl[i] + data.it.zu[i]);
+        }
+        for j in 0..lay.m {
+            self.kv[nw + j] = 0.0;
+        }
+        self.kkt.solve_in_place(&mut self.kv);
+        self.kkt.have_factor = false;
+        Some(&self.kv[nw..])
+    }
+
     /// Take the solution as the search direction `data.d`. False if it is
     /// not finite.
     pub fn store_direction(&self, data: &mut IterateData) -> bool {
@@ -294,7 +349,7 @@ impl SearchDirection {
             return false;
         }
         data.d.copy_from(&self.sol);
-        data.step.reg = self.pert.dw;
+        data.step.reg = self.regularization();
         true
     }
 }

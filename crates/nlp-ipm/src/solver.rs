@@ -160,7 +160,7 @@ impl Algorithm {
                 }
             } else {
                 self.data.step.d_norm = 0.0;
-                self.data.step.reg = self.dir.pert.dw;
+                self.data.step.reg = self.dir.regularization();
             }
             if need_resto {
                 let filter_has_current = self.line_search.leave_soft_restoration();
@@ -459,7 +459,7 @@ fn build_result<P: NlpProblem + ?Sized>(
             pd,
             sh,
             (alg.dir.t_factor, alg.dir.t_solve),
-            alg.dir.kkt.n_factorizations,
+            alg.dir.kkt().n_factorizations,
         ),
         history: sh.history.clone(),
     }
