@@ -4,7 +4,8 @@
 //!
 //! A primal-dual interior-point solver for sparse nonlinear programs,
 //! implementing the filter line-search algorithm of Wächter & Biegler (2006)
-//! as IPOPT does, with the KKT system factored by faer's sparse LDLᵀ.
+//! as IPOPT does, with the KKT system factored by its own multifrontal LDLᵀ
+//! with threshold pivoting (on faer's AMD ordering and symbolic analysis).
 //!
 //! ```text
 //! min f(x)   s.t.   g_L <= g(x) <= g_U,   x_L <= x <= x_U
@@ -19,16 +20,22 @@ pub mod options;
 pub mod problem;
 pub mod solution;
 
+mod convergence;
+mod info;
 mod init;
 mod iterate;
+mod iterate_data;
 mod kkt;
 mod ldl;
 mod line_search;
+mod linear_solver;
 mod mu_update;
 mod output;
+mod perturbation;
 mod problem_data;
 mod residuals;
 mod restoration;
+mod search_direction;
 mod solver;
 
 pub use derivative_check::{
@@ -36,10 +43,10 @@ pub use derivative_check::{
     check_derivatives,
 };
 pub use error::ProblemError;
+pub use info::IterateView;
 pub use options::{MuOracle, MuStrategy, Options};
 pub use problem::NlpProblem;
 pub use solution::{EvaluationCounts, IterationRecord, SolveResult, Status, Timings};
-pub use solver::IterateView;
 
 /// Solve `problem` with `options`.
 ///
