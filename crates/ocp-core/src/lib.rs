@@ -62,6 +62,7 @@
 //! ```
 
 mod ad;
+pub mod diagnose;
 pub mod error;
 pub mod functions;
 pub mod guess;
@@ -75,6 +76,7 @@ pub mod solution;
 mod solve;
 pub mod transcription;
 
+pub use diagnose::{Diagnosis, DiagnosisOptions, GroupKind, GroupViolation};
 pub use error::{OcpError, Result};
 pub use functions::{BoundaryArgs, BoundaryFunction, EndpointArgs, PhaseFunction, PointArgs};
 pub use guess::{Guess, PhaseGuess, ProblemGuess, Trajectory};
