@@ -26,9 +26,13 @@
 //! * [`output`] — `summary.json`, the solution (JSON, CSV) and stick figures
 //!   (SVG) of a solved gait ([`GaitProblem::write_outputs`]).
 //! * [`cli`] — the shared command line and JSON line of gait examples.
+//! * [`app`] — the application layer generic over a model
+//!   ([`app::GaitPlugin`]): TOML configuration, sweeps (resumable,
+//!   shardable), `summary.json`, CSV and SVG outputs, the clap command line.
 //!
 //! See `docs/new-gait-model.md` for the walk-through with the compass gait.
 
+pub mod app;
 pub mod build;
 pub mod checks;
 pub mod cli;

@@ -1,0 +1,137 @@
+//! The application layer of a gait model: its command line, configuration
+//! files, design-study sweeps, output files and figures, generic over the
+//! model ([`GaitPlugin`]).
+//!
+//! A model implements [`GaitPlugin`] — its configuration type
+//! ([`AppConfig`]: the model's TOML sections beside the shared `[mesh]`,
+//! `[solver]` and `[output]`), its command-line options ([`ModelArgs`]),
+//! its summary ([`RunSummary`]), how to solve one configured run, and the
+//! content of its figures (named trajectory columns and panels, stick-figure
+//! geometry) — and gets from this module:
+//!
+//! * [`config`]: `--config FILE.toml` (unknown keys rejected, every value
+//!   validated naming its dotted key, relative paths resolved against the
+//!   file's directory), `--print-default-config` with units, `--param`
+//!   paths into the tree;
+//! * [`sweep`]: `sweep --param PATH=START:STOP:COUNT` over grids, warm-started
+//!   chains in parallel, an incremental `sweep.jsonl` that resumes,
+//!   `--shard K/N` and `sweep merge`, `sweep.csv` with fixed columns,
+//!   `sweep.svg` with failed points marked;
+//! * [`files`]: `summary.json`, `solution.json`, `trajectories.csv`,
+//!   `trajectories.svg`, `stick_figures.svg`, written atomically;
+//! * [`plots`]: the SVG figures (plotters);
+//! * [`command`]: the clap command line and [`execute`], with the exit
+//!   statuses [`EXIT_OK`] … [`EXIT_OUTPUT_FAILED`].
+
+pub mod command;
+pub mod config;
+pub mod files;
+pub mod plots;
+pub mod run;
+pub mod summary;
+pub mod sweep;
+
+pub use command::{Cli, Command, CommonArgs, MergeArgs, ModelArgs, SweepAction, SweepArgs};
+pub use config::{
+    AppConfig, ConfigError, KeyDoc, MAX_INTERVALS, MAX_RESAMPLE_POINTS, MAX_STICK_FRAMES,
+    MeshConfig, OutputConfig, SolverConfig,
+};
+pub use files::{
+    OutputError, PanelSpec, PhaseTrajectory, RUN_FILES, Trajectories, write_atomically,
+    write_json,
+};
+pub use run::{execute, main, run_merge, run_single, run_sweep};
+pub use summary::{MeshStep, RunSummary, SweepQuantity, nan_from_null};
+pub use sweep::{MAX_SWEEP_POINTS, ParamRange, Shard};
+
+use files::Trajectories as Traj;
+use plots::StickFigureData;
+
+/// Exit status: solved and every post-check passed.
+pub const EXIT_OK: u8 = 0;
+/// Exit status: the solver failed (or could not run), or no point of a
+/// sweep converged; the status is printed.
+pub const EXIT_SOLVE_FAILED: u8 = 1;
+/// Exit status: bad command line or configuration (found before solving).
+pub const EXIT_BAD_CONFIG: u8 = 2;
+/// Exit status: solved, but a post-check failed.
+pub const EXIT_CHECKS_FAILED: u8 = 3;
+/// Exit status: an output file could not be written.
+pub const EXIT_OUTPUT_FAILED: u8 = 4;
+
+/// Why a configured run produced no solution.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RunFailure {
+    /// The configuration is invalid, found while building the problem,
+    /// before any solve ([`EXIT_BAD_CONFIG`]; previous outputs stay).
+    #[error("invalid configuration: {0}")]
+    Config(String),
+    /// The problem could not be solved at all ([`EXIT_SOLVE_FAILED`]; a
+    /// summary with `status` is written).
+    #[error("the problem could not be solved: {message}")]
+    Unsolved {
+        /// Status name for the summary, e.g. "OcpError".
+        status: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// A gait model as an application: what the generic command line, sweeps
+/// and output files need from it.
+pub trait GaitPlugin: Sync {
+    /// Program name, e.g. "crutch-model".
+    const NAME: &'static str;
+    /// One-paragraph description for `--help`.
+    const ABOUT: &'static str;
+    /// The run configuration (model sections + shared sections).
+    type Config: AppConfig;
+    /// The model's own command-line options, applied over the config file.
+    type Args: ModelArgs<Config = Self::Config>;
+    /// What `summary.json` holds.
+    type Summary: RunSummary;
+    /// A solved run, as the model keeps it (problem, solution, metrics).
+    type Solved: Send;
+    /// What a neighbouring sweep point is warm-started from.
+    type Warm: Send + Sync;
+
+    /// The run's model options in a few words (printed first), e.g.
+    /// "style two-phase, formulation partitioned".
+    fn describe(&self, cfg: &Self::Config) -> String;
+    /// Solves one configured run, from `warm` if given, else from the
+    /// model's default guess. A solve that ends with a failed status is a
+    /// `Solved` whose summary says so; only a run that cannot solve at all
+    /// is a [`RunFailure`].
+    fn solve(
+        &self,
+        cfg: &Self::Config,
+        warm: Option<&Self::Warm>,
+    ) -> Result<Self::Solved, RunFailure>;
+    /// The summary of a solved run.
+    fn summary(&self, cfg: &Self::Config, solved: &Self::Solved) -> Self::Summary;
+    /// The summary of a run that could not solve (`status` names why);
+    /// its numbers are NaN (`null` in JSON).
+    fn failed_summary(&self, cfg: &Self::Config, status: &str, message: &str) -> Self::Summary;
+    /// The warm start a solved run gives its sweep neighbours.
+    fn into_warm(&self, solved: Self::Solved) -> Self::Warm;
+    /// `solution.json`, if the model writes one.
+    fn solution_json(&self, solved: &Self::Solved) -> Option<serde_json::Value>;
+    /// The solved cycle resampled (`cfg.output().resample_points_per_phase`
+    /// points per phase) as named columns.
+    fn trajectories(&self, cfg: &Self::Config, solved: &Self::Solved) -> Traj;
+    /// The panels of `trajectories.svg`, by column name.
+    fn trajectory_panels(&self) -> Vec<PanelSpec>;
+    /// The stick figures of the cycle (`cfg.output().stick_frames` frames).
+    fn stick_figures(&self, cfg: &Self::Config, traj: &Traj, title: &str) -> StickFigureData;
+    /// The caption of the run's figures.
+    fn figure_title(&self, summary: &Self::Summary) -> String;
+    /// Text printed after the mesh-continuation table (e.g. a comparison
+    /// with published values).
+    fn report(&self, _summary: &Self::Summary) -> String {
+        String::new()
+    }
+    /// The warning printed when a post-check failed.
+    fn checks_failed_warning(&self) -> String {
+        "a post-check failed; see \"checks\" in summary.json".into()
+    }
+}
