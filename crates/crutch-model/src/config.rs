@@ -6,61 +6,28 @@
 //! - `[model]`: the subject and devices, [`CrutchParameters`] (spec §1);
 //! - `[gait]`: the gait style, formulation, optional prescribed speed or
 //!   stride, and `[gait.bounds]`, every bound of spec §5.5 (`[lo, hi]` pairs);
-//! - `[mesh]`: transcription and mesh-continuation schedule (spec §5.7);
-//! - `[solver]`: interior-point options (IPOPT names, see `nlp_ipm::Options`);
-//! - `[output]`: output directory and figure settings.
+//! - `[mesh]`, `[solver]`, `[output]`: gait-core's shared sections
+//!   (transcription and mesh continuation of spec §5.7, interior-point
+//!   options, output directory and figures).
 //!
 //! Every key of the default configuration has a unit/description entry in
-//! [`KEY_DOCS`] (a test checks that the table covers the tree exactly);
-//! [`RunConfig::to_annotated_toml`] writes them as comments. Unknown keys are
-//! rejected; [`RunConfig::validate`] checks every value and names the field
-//! by its dotted path (e.g. `model.body_mass_kg`).
+//! [`KEY_DOCS`] or gait-core's shared table (a test checks that the tables
+//! cover the tree exactly); [`AppConfig::to_annotated_toml`] writes them as
+//! comments. Unknown keys are rejected; [`AppConfig::validate`] checks every
+//! value and names the field by its dotted path (e.g. `model.body_mass_kg`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::{CrutchParameters, ParamError};
+pub use gait_core::app::config::{
+    AppConfig, ConfigError, KeyDoc, MAX_INTERVALS, MAX_RESAMPLE_POINTS, MAX_STICK_FRAMES,
+    MeshConfig, OutputConfig, SolverConfig, invalid,
+};
+/// Collocation scheme: ocp-core's, as in `[mesh]`.
+pub use ocp_core::TranscriptionKind;
 
-/// Errors of reading, editing and validating a [`RunConfig`].
-#[derive(Debug, thiserror::Error)]
-pub enum ConfigError {
-    /// The file cannot be read.
-    #[error("cannot read config file {path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// The TOML is malformed, has an unknown key or a value of the wrong type
-    /// (toml's message names the key and the line).
-    #[error("invalid config{}: {message}", .origin.as_ref().map(|p| format!(" {}", p.display())).unwrap_or_default())]
-    Parse {
-        /// The file, if read from one.
-        origin: Option<PathBuf>,
-        /// toml's message.
-        message: String,
-    },
-    /// A value is outside its admissible range.
-    #[error("invalid config value `{field}` = {value}: expected {expected}")]
-    Invalid {
-        /// Dotted path of the key, e.g. `model.body_mass_kg`.
-        field: String,
-        /// The offending value as written.
-        value: String,
-        /// What was expected.
-        expected: String,
-    },
-    /// A `--param` path does not name a numeric key of the configuration.
-    #[error("unknown or non-numeric config key `{path}`: {reason}")]
-    BadPath {
-        /// The dotted path given.
-        path: String,
-        /// Why it cannot be set.
-        reason: String,
-    },
-}
+use crate::params::{CrutchParameters, ParamError};
 
 impl From<ParamError> for ConfigError {
     fn from(e: ParamError) -> Self {
@@ -69,32 +36,7 @@ impl From<ParamError> for ConfigError {
             value,
             expected,
         } = e;
-        ConfigError::Invalid {
-            field: format!("model.{field}"),
-            value: value.to_string(),
-            expected: expected.to_string(),
-        }
-    }
-}
-
-/// Collocation scheme (converted to ocp-core's transcription by the solve).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum TranscriptionKind {
-    /// Trapezoidal collocation (second order).
-    Trapezoidal,
-    /// Hermite–Simpson collocation with midpoints (fourth order).
-    #[default]
-    HermiteSimpson,
-}
-
-impl TranscriptionKind {
-    /// Name as on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            TranscriptionKind::Trapezoidal => "trapezoidal",
-            TranscriptionKind::HermiteSimpson => "hermite-simpson",
-        }
+        invalid(&format!("model.{field}"), value, expected)
     }
 }
 
@@ -360,160 +302,6 @@ impl Default for GaitConfig {
     }
 }
 
-/// Transcription and mesh continuation (spec §5.7).
-///
-/// The solve starts on `initial_intervals` intervals per phase and
-/// multiplies the count by `refinement_factor`, warm-starting each mesh from
-/// the interpolated previous solution with barrier parameter
-/// `warm_start_mu_init`, until the relative change of the objective J is
-/// below `objective_tolerance` or `max_intervals` is reached. `--nodes N`
-/// replaces the schedule by a fixed final mesh of N intervals per phase.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct MeshConfig {
-    /// Collocation scheme.
-    pub transcription: TranscriptionKind,
-    /// Intervals per phase of the first (coarse) mesh.
-    pub initial_intervals: usize,
-    /// Largest number of intervals per phase.
-    pub max_intervals: usize,
-    /// Factor between successive meshes (>= 2).
-    pub refinement_factor: usize,
-    /// Stop when |J_k − J_{k−1}| / |J_k| is below this (0.1 % by default).
-    pub objective_tolerance: f64,
-    /// Initial barrier parameter of the warm-started finer solves.
-    pub warm_start_mu_init: f64,
-    /// If set, solve on exactly this many intervals per phase (after a
-    /// continuation through the coarser meshes of the schedule); `--nodes`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub fixed_intervals: Option<usize>,
-}
-
-impl Default for MeshConfig {
-    fn default() -> Self {
-        Self {
-            transcription: TranscriptionKind::HermiteSimpson,
-            initial_intervals: 20,
-            max_intervals: 160,
-            refinement_factor: 2,
-            objective_tolerance: 1e-3,
-            warm_start_mu_init: 1e-6,
-            fixed_intervals: None,
-        }
-    }
-}
-
-impl MeshConfig {
-    /// The intervals-per-phase of each mesh the continuation may solve, in
-    /// order: `initial, initial·f, …` up to `max_intervals` (or up to and
-    /// ending with `fixed_intervals` if set).
-    pub fn schedule(&self) -> Vec<usize> {
-        let f = self.refinement_factor.max(2);
-        match self.fixed_intervals {
-            Some(n) => {
-                let mut s: Vec<usize> =
-                    std::iter::successors(Some(self.initial_intervals), |&k| Some(k * f))
-                        .take_while(|&k| k < n)
-                        .collect();
-                s.push(n);
-                s
-            }
-            None => std::iter::successors(Some(self.initial_intervals), |&k| Some(k * f))
-                .take_while(|&k| k <= self.max_intervals)
-                .collect(),
-        }
-    }
-}
-
-/// Interior-point solver options (IPOPT names; the rest of
-/// `nlp_ipm::Options` keeps its defaults).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SolverConfig {
-    /// Convergence tolerance on the scaled NLP error (`tol`).
-    pub tol: f64,
-    /// Acceptable tolerance (`acceptable_tol`).
-    pub acceptable_tol: f64,
-    /// Iteration limit per mesh (`max_iter`).
-    pub max_iter: usize,
-    /// Wall-time limit per mesh \[s\] (`max_wall_time`).
-    pub max_wall_time_s: f64,
-    /// Initial barrier parameter of the first (cold) solve (`mu_init`).
-    pub mu_init: f64,
-    /// Barrier update: "monotone" or "adaptive" (`mu_strategy`).
-    pub mu_strategy: nlp_ipm::options::MuStrategy,
-    /// 0 silent, >= 5 prints the iteration table (`print_level`).
-    pub print_level: u8,
-    /// Warm-started solves: push of the starting point from its bounds,
-    /// absolute and as a fraction of the interval, for variables and slacks,
-    /// and the smallest starting bound multiplier (IPOPT's
-    /// `warm_start_bound_push`, `…_frac`, `warm_start_slack_bound_push`,
-    /// `…_frac`, `warm_start_mult_bound_push`; 1e-3 as IPOPT). Smaller values
-    /// keep a solution pinned to many bounds (the four-phase cycle) near
-    /// its active set.
-    pub warm_start_bound_push: f64,
-}
-
-impl Default for SolverConfig {
-    fn default() -> Self {
-        let o = nlp_ipm::options::Options::default();
-        Self {
-            tol: o.tol,
-            acceptable_tol: o.acceptable_tol,
-            max_iter: o.max_iter,
-            max_wall_time_s: o.max_wall_time,
-            mu_init: o.mu_init,
-            mu_strategy: o.mu_strategy,
-            print_level: 5,
-            warm_start_bound_push: o.warm_start_bound_push,
-        }
-    }
-}
-
-impl SolverConfig {
-    /// The full solver options: defaults with these fields set.
-    pub fn to_options(&self) -> nlp_ipm::options::Options {
-        nlp_ipm::options::Options {
-            tol: self.tol,
-            acceptable_tol: self.acceptable_tol,
-            max_iter: self.max_iter,
-            max_wall_time: self.max_wall_time_s,
-            mu_init: self.mu_init,
-            mu_strategy: self.mu_strategy,
-            print_level: self.print_level,
-            record_history: true,
-            warm_start_bound_push: self.warm_start_bound_push,
-            warm_start_bound_frac: self.warm_start_bound_push,
-            warm_start_slack_bound_push: self.warm_start_bound_push,
-            warm_start_slack_bound_frac: self.warm_start_bound_push,
-            warm_start_mult_bound_push: self.warm_start_bound_push,
-            ..Default::default()
-        }
-    }
-}
-
-/// Output settings.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct OutputConfig {
-    /// Output directory (`--out`).
-    pub dir: PathBuf,
-    /// Number of stick figures drawn over the cycle.
-    pub stick_frames: usize,
-    /// Points per phase of the fine resampling written to trajectories.csv
-    /// and plotted.
-    pub resample_points_per_phase: usize,
-}
-
-impl Default for OutputConfig {
-    fn default() -> Self {
-        Self {
-            dir: PathBuf::from("results"),
-            stick_frames: 14,
-            resample_points_per_phase: 100,
-        }
-    }
-}
 
 /// The complete run configuration.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -531,28 +319,8 @@ pub struct RunConfig {
     pub output: OutputConfig,
 }
 
-/// Unit and description of every key of the configuration, by dotted path;
-/// optional keys (absent from the default) are marked with an example value
-/// written as a commented-out line by [`RunConfig::to_annotated_toml`].
-pub struct KeyDoc {
-    /// Dotted path, e.g. `model.body_mass_kg`.
-    pub path: &'static str,
-    /// Unit, e.g. `kg`, or `-` for dimensionless/choice keys.
-    pub unit: &'static str,
-    /// One-line description.
-    pub description: &'static str,
-    /// For optional keys, an example value (TOML syntax); `None` for keys
-    /// present in the default configuration.
-    pub optional_example: Option<&'static str>,
-}
-
 const fn k(path: &'static str, unit: &'static str, description: &'static str) -> KeyDoc {
-    KeyDoc {
-        path,
-        unit,
-        description,
-        optional_example: None,
-    }
+    KeyDoc::key(path, unit, description)
 }
 
 const fn opt(
@@ -561,15 +329,10 @@ const fn opt(
     description: &'static str,
     example: &'static str,
 ) -> KeyDoc {
-    KeyDoc {
-        path,
-        unit,
-        description,
-        optional_example: Some(example),
-    }
+    KeyDoc::optional(path, unit, description, example)
 }
 
-/// The unit/description table of every configuration key.
+/// The unit/description table of the `[model]` and `[gait]` keys.
 pub const KEY_DOCS: &[KeyDoc] = &[
     k(
         "model.body_mass_kg",
@@ -843,220 +606,51 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "m",
         "[lo, hi] foot step L2 (lower bound active at the optimum: swing-through, not swing-to)",
     ),
-    k(
-        "mesh.transcription",
-        "-",
-        "\"hermite-simpson\" (default) or \"trapezoidal\"",
-    ),
-    k(
-        "mesh.initial_intervals",
-        "1",
-        "intervals per phase of the first (coarse) mesh",
-    ),
-    k(
-        "mesh.max_intervals",
-        "1",
-        "largest intervals per phase of the continuation",
-    ),
-    k(
-        "mesh.refinement_factor",
-        "1",
-        "factor between successive meshes (>= 2)",
-    ),
-    k(
-        "mesh.objective_tolerance",
-        "1",
-        "stop refining when the relative change of J is below this",
-    ),
-    k(
-        "mesh.warm_start_mu_init",
-        "1",
-        "initial barrier parameter of the warm-started finer solves",
-    ),
-    opt(
-        "mesh.fixed_intervals",
-        "1",
-        "solve on exactly this many intervals per phase (--nodes)",
-        "40",
-    ),
-    k(
-        "solver.tol",
-        "1",
-        "convergence tolerance on the scaled NLP error (IPOPT tol)",
-    ),
-    k(
-        "solver.acceptable_tol",
-        "1",
-        "acceptable tolerance (IPOPT acceptable_tol)",
-    ),
-    k(
-        "solver.max_iter",
-        "1",
-        "iteration limit per mesh (IPOPT max_iter)",
-    ),
-    k(
-        "solver.max_wall_time_s",
-        "s",
-        "wall-time limit per mesh (IPOPT max_wall_time)",
-    ),
-    k(
-        "solver.mu_init",
-        "1",
-        "initial barrier parameter of the cold solve (IPOPT mu_init)",
-    ),
-    k(
-        "solver.mu_strategy",
-        "-",
-        "\"monotone\" or \"adaptive\" (IPOPT mu_strategy)",
-    ),
-    k(
-        "solver.print_level",
-        "1",
-        "0 silent, >= 5 prints the iteration table",
-    ),
-    k(
-        "solver.warm_start_bound_push",
-        "1",
-        "warm starts: push from the bounds (absolute and fraction, variables and slacks) and smallest bound multiplier (IPOPT's warm_start_*_push; 1e-3)",
-    ),
-    k(
-        "output.dir",
-        "path",
-        "output directory (--out; in a config file relative to the file's directory)",
-    ),
-    k(
-        "output.stick_frames",
-        "1",
-        "number of stick figures over the cycle",
-    ),
-    k(
-        "output.resample_points_per_phase",
-        "1",
-        "points per phase of the resampled trajectories (csv and plots)",
-    ),
 ];
 
-/// The [`KeyDoc`] of a dotted path, if any.
-pub fn key_doc(path: &str) -> Option<&'static KeyDoc> {
-    KEY_DOCS.iter().find(|d| d.path == path)
-}
+impl AppConfig for RunConfig {
+    const PROGRAM: &'static str = "crutch-model";
+    const MODEL_KEY_DOCS: &'static [KeyDoc] = KEY_DOCS;
 
-/// Dotted paths of all leaf keys of a TOML tree (arrays are leaves).
-pub fn leaf_paths(v: &toml::Value) -> Vec<String> {
-    fn walk(prefix: &str, v: &toml::Value, out: &mut Vec<String>) {
-        if let toml::Value::Table(t) = v {
-            for (key, val) in t {
-                let p = if prefix.is_empty() {
-                    key.clone()
-                } else {
-                    format!("{prefix}.{key}")
-                };
-                walk(&p, val, out);
-            }
-        } else {
-            out.push(prefix.to_string());
-        }
+    fn mesh(&self) -> &MeshConfig {
+        &self.mesh
     }
-    let mut out = Vec::new();
-    walk("", v, &mut out);
-    out
-}
-
-fn invalid(field: &str, value: impl ToString, expected: impl ToString) -> ConfigError {
-    ConfigError::Invalid {
-        field: field.to_string(),
-        value: value.to_string(),
-        expected: expected.to_string(),
+    fn mesh_mut(&mut self) -> &mut MeshConfig {
+        &mut self.mesh
     }
-}
-
-/// Largest number of mesh intervals per phase (`--nodes`, `mesh.*_intervals`):
-/// the default run converges at 160; 2000 already takes minutes per solve.
-pub const MAX_INTERVALS: usize = 2000;
-/// Largest number of stick figures (`output.stick_frames`); more pile up
-/// into an unreadable figure.
-pub const MAX_STICK_FRAMES: usize = 200;
-/// Largest resampling density (`output.resample_points_per_phase`).
-pub const MAX_RESAMPLE_POINTS: usize = 10_000;
-
-/// serde reads a `[f64; 2]` from the first two elements of a longer array
-/// and ignores the rest, so the length of every `[gait.bounds]` entry is
-/// checked on the TOML tree.
-fn check_bound_lengths(tree: &toml::Value) -> Result<(), ConfigError> {
-    let Some(bounds) = tree
-        .get("gait")
-        .and_then(|g| g.get("bounds"))
-        .and_then(|b| b.as_table())
-    else {
-        return Ok(());
-    };
-    for (key, v) in bounds {
-        if let Some(a) = v.as_array()
-            && a.len() != 2
-        {
-            return Err(invalid(
-                &format!("gait.bounds.{key}"),
-                v.to_string(),
-                format!("a pair [lower, upper] of 2 numbers, not {}", a.len()),
-            ));
-        }
+    fn solver(&self) -> &SolverConfig {
+        &self.solver
     }
-    Ok(())
-}
-
-impl RunConfig {
-    /// Parses TOML text (unknown keys are an error) and validates it.
-    pub fn from_toml_str(s: &str) -> Result<Self, ConfigError> {
-        let parse_error = |e: toml::de::Error| ConfigError::Parse {
-            origin: None,
-            message: e.to_string(),
-        };
-        // the lengths first: serde's own message for a short array does not
-        // give the key's full path
-        check_bound_lengths(&toml::from_str::<toml::Value>(s).map_err(parse_error)?)?;
-        let c: RunConfig = toml::from_str(s).map_err(parse_error)?;
-        c.validate()?;
-        Ok(c)
+    fn solver_mut(&mut self) -> &mut SolverConfig {
+        &mut self.solver
+    }
+    fn output(&self) -> &OutputConfig {
+        &self.output
+    }
+    fn output_mut(&mut self) -> &mut OutputConfig {
+        &mut self.output
     }
 
-    /// Reads, parses and validates a TOML file. Relative paths in it
-    /// (`gait.reference_guess`, `output.dir`) are taken relative to the
-    /// file's directory, so a config runs the same from any working
-    /// directory.
-    pub fn from_file(path: &Path) -> Result<Self, ConfigError> {
-        let s = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let mut c = Self::from_toml_str(&s).map_err(|e| match e {
-            ConfigError::Parse { message, .. } => ConfigError::Parse {
-                origin: Some(path.to_path_buf()),
-                message,
-            },
-            other => other,
-        })?;
-        let base = path.parent().unwrap_or(Path::new(""));
-        if let Some(g) = &c.gait.reference_guess
+    /// serde reads a `[f64; 2]` from the first two elements of a longer
+    /// array, so the length of every `[gait.bounds]` entry is checked on
+    /// the tree.
+    fn check_tree(tree: &toml::Value) -> Result<(), ConfigError> {
+        gait_core::app::config::check_pair_lengths(tree, "gait.bounds")
+    }
+
+    /// `gait.reference_guess` relative to the config file's directory.
+    fn resolve_paths(&mut self, base: &Path) {
+        if let Some(g) = &self.gait.reference_guess
             && Path::new(g).is_relative()
         {
-            c.gait.reference_guess = Some(base.join(g).to_string_lossy().into_owned());
+            self.gait.reference_guess = Some(base.join(g).to_string_lossy().into_owned());
         }
-        // only a directory the file names; the default stays relative to the
-        // working directory
-        let names_dir = toml::from_str::<toml::Value>(&s)
-            .ok()
-            .is_some_and(|t| t.get("output").and_then(|o| o.get("dir")).is_some());
-        if names_dir && c.output.dir.is_relative() {
-            c.output.dir = base.join(&c.output.dir);
-        }
-        Ok(c)
     }
 
-    /// Checks the input files the configuration names, before any solve:
     /// `gait.reference_guess` must be a readable JSON file (whether it fits
     /// the problem is checked when the problem is built, also before
     /// solving).
-    pub fn check_input_files(&self) -> Result<(), ConfigError> {
+    fn check_input_files(&self) -> Result<(), ConfigError> {
         if let Some(path) = &self.gait.reference_guess {
             let text = std::fs::read_to_string(path).map_err(|e| {
                 invalid(
@@ -1076,8 +670,7 @@ impl RunConfig {
         Ok(())
     }
 
-    /// Checks every value; the error names the key by its dotted path.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    fn validate_model(&self) -> Result<(), ConfigError> {
         self.model.validate()?;
         let g = &self.gait;
         let tol = g.touchdown_speed_tolerance_m_per_s;
@@ -1177,281 +770,30 @@ impl RunConfig {
                 ));
             }
         }
-        let m = &self.mesh;
-        for (name, n) in [
-            ("mesh.initial_intervals", m.initial_intervals),
-            ("mesh.max_intervals", m.max_intervals),
-        ] {
-            if n > MAX_INTERVALS {
-                return Err(invalid(
-                    name,
-                    n,
-                    format!("at most {MAX_INTERVALS} intervals per phase"),
-                ));
-            }
-        }
-        if m.initial_intervals < 2 {
-            return Err(invalid(
-                "mesh.initial_intervals",
-                m.initial_intervals,
-                "at least 2 intervals per phase",
-            ));
-        }
-        if m.max_intervals < m.initial_intervals {
-            return Err(invalid(
-                "mesh.max_intervals",
-                m.max_intervals,
-                format!(">= mesh.initial_intervals = {}", m.initial_intervals),
-            ));
-        }
-        if m.refinement_factor < 2 {
-            return Err(invalid(
-                "mesh.refinement_factor",
-                m.refinement_factor,
-                "an integer factor >= 2",
-            ));
-        }
-        if !(m.objective_tolerance.is_finite() && m.objective_tolerance > 0.0) {
-            return Err(invalid(
-                "mesh.objective_tolerance",
-                m.objective_tolerance,
-                "a positive relative tolerance",
-            ));
-        }
-        if !(m.warm_start_mu_init.is_finite() && m.warm_start_mu_init > 0.0) {
-            return Err(invalid(
-                "mesh.warm_start_mu_init",
-                m.warm_start_mu_init,
-                "a positive barrier parameter",
-            ));
-        }
-        if let Some(n) = m.fixed_intervals
-            && !(2..=MAX_INTERVALS).contains(&n)
-        {
-            return Err(invalid(
-                "mesh.fixed_intervals",
-                n,
-                format!("2 to {MAX_INTERVALS} intervals per phase"),
-            ));
-        }
-        let s = &self.solver;
-        for (name, v) in [
-            ("solver.tol", s.tol),
-            ("solver.acceptable_tol", s.acceptable_tol),
-            ("solver.max_wall_time_s", s.max_wall_time_s),
-            ("solver.mu_init", s.mu_init),
-            ("solver.warm_start_bound_push", s.warm_start_bound_push),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(invalid(name, v, "a positive number"));
-            }
-        }
-        if s.max_iter == 0 {
-            return Err(invalid("solver.max_iter", 0, "at least 1 iteration"));
-        }
-        let o = &self.output;
-        if o.dir.as_os_str().is_empty() {
-            return Err(invalid(
-                "output.dir",
-                "\"\"",
-                "a directory name (use \".\" for the working directory)",
-            ));
-        }
-        if !(2..=MAX_STICK_FRAMES).contains(&o.stick_frames) {
-            return Err(invalid(
-                "output.stick_frames",
-                o.stick_frames,
-                format!("2 to {MAX_STICK_FRAMES} frames"),
-            ));
-        }
-        if !(2..=MAX_RESAMPLE_POINTS).contains(&o.resample_points_per_phase) {
-            return Err(invalid(
-                "output.resample_points_per_phase",
-                o.resample_points_per_phase,
-                format!("2 to {MAX_RESAMPLE_POINTS} points per phase"),
-            ));
-        }
         Ok(())
-    }
-
-    /// The configuration as a TOML tree.
-    pub fn to_toml_value(&self) -> toml::Value {
-        toml::Value::try_from(self).expect("RunConfig is always representable in TOML")
-    }
-
-    /// The configuration as TOML, every key preceded by a comment with its
-    /// unit and description from [`KEY_DOCS`]; optional keys that are unset
-    /// are written as commented-out examples. [`RunConfig::from_toml_str`]
-    /// accepts the output unchanged.
-    pub fn to_annotated_toml(&self) -> String {
-        let plain = toml::to_string(self).expect("RunConfig is always representable in TOML");
-        let mut out = String::from(
-            "# crutch-model run configuration (print with --print-default-config,\n\
-             # read with --config FILE.toml). Units in [brackets]; angles in degrees.\n",
-        );
-        let mut section = String::new();
-        let mut present: Vec<String> = Vec::new();
-        let flush_optional = |section: &str, present: &[String], out: &mut String| {
-            for d in KEY_DOCS.iter().filter(|d| d.optional_example.is_some()) {
-                let (sec, key) = d.path.rsplit_once('.').unwrap_or(("", d.path));
-                if sec == section && !present.iter().any(|p| p == d.path) {
-                    out.push_str(&format!(
-                        "# [{}] {} (optional)\n# {} = {}\n",
-                        d.unit,
-                        d.description,
-                        key,
-                        d.optional_example.unwrap_or_default()
-                    ));
-                }
-            }
-        };
-        for line in plain.lines() {
-            let t = line.trim();
-            if t.starts_with('[') && t.ends_with(']') {
-                flush_optional(&section, &present, &mut out);
-                section = t.trim_matches(|c| c == '[' || c == ']').to_string();
-                out.push('\n');
-                out.push_str(line);
-                out.push('\n');
-                continue;
-            }
-            if let Some((key, _)) = t.split_once(" = ") {
-                let path = if section.is_empty() {
-                    key.to_string()
-                } else {
-                    format!("{section}.{key}")
-                };
-                if let Some(d) = key_doc(&path) {
-                    out.push_str(&format!("# [{}] {}\n", d.unit, d.description));
-                }
-                present.push(path);
-            }
-            out.push_str(line);
-            out.push('\n');
-        }
-        flush_optional(&section, &present, &mut out);
-        out
-    }
-
-    /// Returns a copy with the numeric key at `path` (dotted; a numeric
-    /// segment indexes an array, e.g. `gait.bounds.l2_m.0`) set to `value`,
-    /// validated. Optional keys of [`KEY_DOCS`] may be set when absent.
-    pub fn with_value(&self, path: &str, value: f64) -> Result<RunConfig, ConfigError> {
-        let bad = |reason: &str| ConfigError::BadPath {
-            path: path.to_string(),
-            reason: reason.to_string(),
-        };
-        let mut tree = self.to_toml_value();
-        let segments: Vec<&str> = path.split('.').collect();
-        if segments.iter().any(|s| s.is_empty()) {
-            return Err(bad("empty path segment"));
-        }
-        let mut cur = &mut tree;
-        for (i, seg) in segments.iter().enumerate() {
-            let last = i + 1 == segments.len();
-            cur = match cur {
-                toml::Value::Table(t) => {
-                    if !t.contains_key(*seg) {
-                        let example = key_doc(path).and_then(|d| d.optional_example);
-                        if let (true, Some(ex)) = (last, example) {
-                            // the example's TOML type (integer or float) is the key's type
-                            let v = if ex.contains('.') {
-                                toml::Value::Float(value)
-                            } else {
-                                toml::Value::Integer(0)
-                            };
-                            t.insert(seg.to_string(), v);
-                        } else {
-                            let keys: Vec<&String> = t.keys().collect();
-                            return Err(bad(&format!("no key `{seg}` here; keys: {keys:?}")));
-                        }
-                    }
-                    t.get_mut(*seg).expect("present")
-                }
-                toml::Value::Array(a) => {
-                    let idx: usize = seg
-                        .parse()
-                        .map_err(|_| bad(&format!("`{seg}` must be an array index")))?;
-                    let n = a.len();
-                    a.get_mut(idx)
-                        .ok_or_else(|| bad(&format!("index {idx} out of range (array of {n})")))?
-                }
-                _ => return Err(bad(&format!("`{seg}` is below a non-table value"))),
-            };
-        }
-        match cur {
-            toml::Value::Float(f) => *f = value,
-            toml::Value::Integer(n) => {
-                if value.fract() != 0.0 || !value.is_finite() {
-                    return Err(invalid(path, value, "an integer"));
-                }
-                *n = value as i64;
-            }
-            _ => return Err(bad("not a numeric key")),
-        }
-        let text = toml::to_string(&tree).map_err(|e| bad(&e.to_string()))?;
-        Self::from_toml_str(&text)
-    }
-
-    /// Reads the numeric value at a dotted path (see [`RunConfig::with_value`]).
-    pub fn value_at(&self, path: &str) -> Option<f64> {
-        let tree = self.to_toml_value();
-        let mut cur = &tree;
-        for seg in path.split('.') {
-            cur = match cur {
-                toml::Value::Table(t) => t.get(seg)?,
-                toml::Value::Array(a) => a.get(seg.parse::<usize>().ok()?)?,
-                _ => return None,
-            };
-        }
-        match cur {
-            toml::Value::Float(f) => Some(*f),
-            toml::Value::Integer(n) => Some(*n as f64),
-            _ => None,
-        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use gait_core::app::config::leaf_paths;
 
     #[test]
     fn key_docs_cover_every_key_exactly() {
-        let tree = RunConfig::default().to_toml_value();
-        let leaves = leaf_paths(&tree);
-        for p in &leaves {
-            assert!(
-                key_doc(p).is_some(),
-                "config key `{p}` has no unit/description in KEY_DOCS"
-            );
-        }
-        for d in KEY_DOCS {
-            let present = leaves.iter().any(|p| p == d.path);
-            match d.optional_example {
-                None => assert!(
-                    present,
-                    "KEY_DOCS entry `{}` is not a key of the default config",
-                    d.path
-                ),
-                Some(ex) => {
-                    assert!(!present, "optional `{}` is present in the default", d.path);
-                    // the example must be accepted at that key
-                    if let Ok(v) = ex.parse::<f64>() {
-                        RunConfig::default().with_value(d.path, v).unwrap();
-                    } else {
-                        // a string key (the four-phase style's reference guess)
-                        let (section, key) = d.path.rsplit_once('.').unwrap();
-                        let text = format!("[{section}]\nstyle = \"four-phase\"\n{key} = {ex}\n");
-                        RunConfig::from_toml_str(&text).unwrap();
-                    }
-                }
+        gait_core::app::config::check_key_docs::<RunConfig>(|d| {
+            let ex = d.optional_example.unwrap_or_default();
+            // the example must be accepted at that key
+            if let Ok(v) = ex.parse::<f64>() {
+                RunConfig::default().with_value(d.path, v).map(|_| ())
+            } else {
+                // a string key (the four-phase style's reference guess)
+                let (section, key) = d.path.rsplit_once('.').unwrap();
+                let text = format!("[{section}]\nstyle = \"four-phase\"\n{key} = {ex}\n");
+                RunConfig::from_toml_str(&text).map(|_| ())
             }
-        }
-        let mut seen = std::collections::HashSet::new();
-        for d in KEY_DOCS {
-            assert!(seen.insert(d.path), "duplicate KEY_DOCS entry {}", d.path);
-        }
+        })
+        .unwrap();
     }
 
     #[test]
@@ -1550,21 +892,5 @@ mod tests {
         assert!(c.with_value("mesh.initial_intervals", 10.5).is_err());
         let e = c.with_value("model.body_mass_kg", -1.0).unwrap_err();
         assert!(e.to_string().contains("model.body_mass_kg"), "{e}");
-    }
-
-    #[test]
-    fn mesh_schedule() {
-        let m = MeshConfig::default();
-        assert_eq!(m.schedule(), vec![20, 40, 80, 160]);
-        let m = MeshConfig {
-            fixed_intervals: Some(50),
-            ..Default::default()
-        };
-        assert_eq!(m.schedule(), vec![20, 40, 50]);
-        let m = MeshConfig {
-            fixed_intervals: Some(10),
-            ..Default::default()
-        };
-        assert_eq!(m.schedule(), vec![10]);
     }
 }

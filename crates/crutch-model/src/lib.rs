@@ -28,8 +28,9 @@
 //!   decoding of solutions, metrics; [`checks`]: the §5.8 post-checks run on
 //!   every solve.
 //!
-//! The command line (`cli`, `config`, `output`, `plots`, `summary`, `sweep`)
-//! drives these.
+//! The command line ([`app`]: the model as a `gait_core::app::GaitPlugin`,
+//! with its [`config`] sections and [`summary`]) drives these; gait-core's
+//! application layer provides the command line, sweeps and output files.
 
 #![allow(clippy::needless_range_loop)] // index loops are the clearest form for small matrices
 
@@ -47,9 +48,6 @@ pub mod styles;
 
 pub use model::{Contact, CrutchModel, Phase};
 pub use params::{CrutchParameters, Derived, ParamError};
-pub mod cli;
+pub mod app;
 pub mod config;
-pub mod output;
-pub mod plots;
 pub mod summary;
-pub mod sweep;

@@ -1,6 +1,7 @@
 //! The run summary (`summary.json`) and the comparison table with the
 //! published values (spec §6.1) printed at the end of a run.
 
+use gait_core::app::summary::{RunSummary, SweepQuantity, csv_num, csv_per_phase, csv_text};
 use serde::{Deserialize, Serialize};
 
 /// The published result of the source paper (spec §6.1). Only stride, cycle
@@ -16,47 +17,8 @@ pub mod paper {
     pub const DOUBLE_SUPPORT_S: f64 = 0.0;
 }
 
-/// serde_json writes a non-finite number as `null`; these read `null` back
-/// as NaN, so that the summary of a failed solve (NaN numbers) round-trips
-/// through JSON (the sweep's progress file is read back on resume).
-mod nan_from_null {
-    use serde::{Deserialize, Deserializer};
-
-    pub fn f64<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
-    }
-
-    pub fn vec<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
-        Ok(Vec::<Option<f64>>::deserialize(d)?
-            .into_iter()
-            .map(|v| v.unwrap_or(f64::NAN))
-            .collect())
-    }
-
-    pub fn pair<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
-        let [a, b] = <[Option<f64>; 2]>::deserialize(d)?;
-        Ok([a.unwrap_or(f64::NAN), b.unwrap_or(f64::NAN)])
-    }
-}
-
-/// One mesh of the continuation.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct MeshStep {
-    /// Intervals per phase.
-    pub intervals: usize,
-    /// Solver status on this mesh.
-    pub status: String,
-    /// Objective J on this mesh [N² m s / m].
-    #[serde(deserialize_with = "nan_from_null::f64")]
-    pub objective: f64,
-    /// Interior-point iterations on this mesh.
-    pub iterations: usize,
-    /// Wall time of this mesh's solve \[s\].
-    #[serde(deserialize_with = "nan_from_null::f64")]
-    pub seconds: f64,
-    /// |J − J_prev| / |J| against the previous mesh (`None` for the first).
-    pub relative_change: Option<f64>,
-}
+pub use gait_core::app::MeshStep;
+use gait_core::app::nan_from_null;
 
 /// Everything `summary.json` reports about one solve.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -310,6 +272,107 @@ impl Summary {
             s.push_str(&line(r));
         }
         s
+    }
+}
+
+/// Phases per cycle `sweep.csv` has columns for (the four-phase style).
+pub const CSV_PHASES: usize = 4;
+/// Phases of the contact-implicit statement (two-phase style) with a
+/// double-support column.
+pub const CSV_CONTACT_IMPLICIT_PHASES: usize = 2;
+
+impl RunSummary for Summary {
+    fn status(&self) -> &str {
+        &self.status
+    }
+    fn success(&self) -> bool {
+        self.success
+    }
+    fn checks_passed(&self) -> bool {
+        self.checks_passed
+    }
+    fn mesh_history(&self) -> &[MeshStep] {
+        &self.mesh_history
+    }
+
+    /// Phase k is the k-th phase of the style's sequence, named in the
+    /// `phases` column; [`CSV_PHASES`] duration columns and
+    /// [`CSV_CONTACT_IMPLICIT_PHASES`] double-support and impulse columns
+    /// whatever the style.
+    fn csv_columns() -> Vec<String> {
+        let mut c: Vec<String> = [
+            "objective",
+            "stride_length_m",
+            "cycle_time_s",
+            "speed_m_per_s",
+            "l1_m",
+            "l2_m",
+            "phases",
+        ]
+        .map(String::from)
+        .into();
+        c.extend((1..=CSV_PHASES).map(|k| format!("t_phase{k}_s")));
+        let ci = 1..=CSV_CONTACT_IMPLICIT_PHASES;
+        c.extend(ci.clone().map(|k| format!("double_support_in_phase{k}_s")));
+        c.extend(ci.map(|k| format!("potential_impulse_in_phase{k}_n_s")));
+        c.extend(
+            [
+                "peak_shoulder_moment_nm",
+                "work_energy_residual",
+                "checks_passed",
+                "iterations",
+                "solve_seconds",
+            ]
+            .map(String::from),
+        );
+        c
+    }
+
+    fn csv_cells(&self) -> Vec<String> {
+        let mut cells: Vec<String> = [
+            self.objective,
+            self.stride_length_m,
+            self.cycle_time_s,
+            self.speed_m_per_s,
+            self.step_lengths_m[0],
+            self.step_lengths_m[1],
+        ]
+        .map(csv_num)
+        .into();
+        cells.push(csv_text(&self.phase_names.join(";")));
+        cells.extend(csv_per_phase(&self.phase_durations_s, CSV_PHASES));
+        let ci = CSV_CONTACT_IMPLICIT_PHASES;
+        cells.extend(csv_per_phase(&self.double_support_s, ci));
+        cells.extend(csv_per_phase(&self.potential_impulse_n_s, ci));
+        cells.push(csv_num(self.peak_shoulder_moment_nm));
+        cells.push(csv_num(self.work_energy_residual));
+        cells.push(self.checks_passed.to_string());
+        cells.push(self.iterations.to_string());
+        cells.push(csv_num(self.solve_seconds));
+        cells
+    }
+
+    fn sweep_quantities() -> Vec<SweepQuantity<Self>> {
+        fn q(
+            column: &'static str,
+            width: usize,
+            panel: Option<(&'static str, &'static str)>,
+            value: fn(&Summary) -> f64,
+        ) -> SweepQuantity<Summary> {
+            SweepQuantity {
+                column,
+                width,
+                panel,
+                value,
+            }
+        }
+        let stride = Some(("stride L1+L2", "stride [m]"));
+        vec![
+            q("J", 12, Some(("objective J", "J [N^2 m s/m]")), |s| s.objective),
+            q("stride", 8, stride, |s| s.stride_length_m),
+            q("cycle", 8, None, |s| s.cycle_time_s),
+            q("speed", 8, Some(("average speed", "speed [m/s]")), |s| s.speed_m_per_s),
+        ]
     }
 }
 

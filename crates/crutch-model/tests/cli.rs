@@ -197,13 +197,13 @@ fn small_solve_writes_every_output() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("solution.json")).unwrap()).unwrap();
     assert_eq!(sol["phases"].as_array().unwrap().len(), 2);
     // figures: one trunk per stick figure, phase markers in every trajectory panel
-    let stick = crutch_model::plots::svg_census(
+    let stick = gait_core::app::plots::svg_census(
         &std::fs::read_to_string(dir.join("stick_figures.svg")).unwrap(),
     );
     let trunks =
-        stick.polylines_by_color[&crutch_model::plots::svg_color(crutch_model::plots::TRUNK_COLOR)];
+        stick.polylines_by_color[&gait_core::app::plots::svg_color(crutch_model::app::TRUNK_COLOR)];
     assert!(trunks >= 8, "{trunks} stick figures");
-    let traj = crutch_model::plots::svg_census(
+    let traj = gait_core::app::plots::svg_census(
         &std::fs::read_to_string(dir.join("trajectories.svg")).unwrap(),
     );
     assert_eq!(
@@ -296,7 +296,7 @@ fn sweep_writes_csv_and_svg_and_records_failures() {
         .count();
     assert_eq!(solved, 2, "{csv}");
     let svg =
-        crutch_model::plots::svg_census(&std::fs::read_to_string(dir.join("sweep.svg")).unwrap());
+        gait_core::app::plots::svg_census(&std::fs::read_to_string(dir.join("sweep.svg")).unwrap());
     for t in ["objective J", "stride L1+L2", "average speed"] {
         assert!(svg.texts.iter().any(|x| x == t), "sweep.svg lacks {t}");
     }
@@ -309,7 +309,7 @@ fn sweep_writes_csv_and_svg_and_records_failures() {
 /// that exists (its path is relative to the config file's directory).
 #[test]
 fn shipped_four_phase_config_is_valid() {
-    use crutch_model::config::{LiftOffKind, RunConfig, StyleKind};
+    use crutch_model::config::{AppConfig, LiftOffKind, RunConfig, StyleKind};
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/four_phase.toml");
     let cfg = RunConfig::from_file(std::path::Path::new(file)).unwrap();
     assert_eq!(cfg.gait.style, StyleKind::FourPhase);
@@ -458,9 +458,9 @@ fn sweep_in_which_every_point_fails_exits_1_and_marks_the_points() {
     assert!(text(&out.stderr).contains("no point of the sweep converged"));
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
-    let ranges: Vec<crutch_model::sweep::ParamRange> =
+    let ranges: Vec<gait_core::app::ParamRange> =
         params.iter().map(|p| p.parse().unwrap()).collect();
-    assert_eq!(lines[0], crutch_model::sweep::csv_header(&ranges).join(","));
+    assert_eq!(lines[0], gait_core::app::sweep::csv_header::<crutch_model::summary::Summary>(&ranges).join(","));
     assert!(!lines[0].contains(' '), "{}", lines[0]);
     assert_eq!(lines.len(), 3, "{csv}");
     let ncol = lines[0].split(',').count();
@@ -471,7 +471,7 @@ fn sweep_in_which_every_point_fails_exits_1_and_marks_the_points() {
         }
     }
     let svg =
-        crutch_model::plots::svg_census(&std::fs::read_to_string(dir.join("sweep.svg")).unwrap());
+        gait_core::app::plots::svg_census(&std::fs::read_to_string(dir.join("sweep.svg")).unwrap());
     let marks = svg.texts.iter().filter(|t| t.contains("failed")).count();
     // one marker per failed value, labelled in each of the three panels
     assert_eq!(marks, 2 * 3, "{:?}", svg.texts);
@@ -623,7 +623,7 @@ fn relative_paths_resolve_against_the_config_file() {
 #[test]
 fn outputs_replace_previous_ones_atomically() {
     let dir = tmpdir("atomic");
-    for f in crutch_model::output::RUN_FILES {
+    for f in gait_core::app::RUN_FILES {
         std::fs::write(dir.join(f), "previous run").unwrap();
     }
     let (out, dir) = run_with_config(
@@ -632,7 +632,7 @@ fn outputs_replace_previous_ones_atomically() {
         &["--nodes", "4"],
     );
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
-    for f in crutch_model::output::RUN_FILES {
+    for f in gait_core::app::RUN_FILES {
         let t = std::fs::read_to_string(dir.join(f)).unwrap();
         assert_ne!(t, "previous run", "{f} not replaced");
     }

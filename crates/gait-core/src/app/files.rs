@@ -100,6 +100,8 @@ pub fn write_json<T: Serialize>(value: &T, path: &Path) -> Result<(), OutputErro
 pub struct PhaseTrajectory {
     /// Phase name, e.g. "stance-on-feet".
     pub name: String,
+    /// The contacts closed in this phase, by name (e.g. "feet").
+    pub contacts: Vec<String>,
     /// Cycle time of each sample \[s\].
     pub time_s: Vec<f64>,
     /// Per column of [`Trajectories::columns`], its value at each sample, or

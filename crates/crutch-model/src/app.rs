@@ -1,0 +1,684 @@
+//! The `crutch-model` command line: the crutch model as a
+//! [`gait_core::app::GaitPlugin`]. gait-core's application layer provides
+//! the command line, config files, sweeps and output files; this module
+//! provides what is crutch-specific: the `--style` and `--formulation`
+//! options, the solve ([`solve_default`]), the summary, the trajectory
+//! columns and panels, and the stick figures (trunk + head, legs + KAFOs,
+//! arms + crutches).
+//!
+//! ```text
+//! crutch-model [--config FILE.toml] [--nodes N]
+//!              [--transcription trapezoidal|hermite-simpson]
+//!              [--style two-phase|four-phase] [--formulation partitioned|full]
+//!              [--out DIR] [--print-default-config]
+//! crutch-model sweep --param NAME=START:STOP:COUNT [--param …] [same options]
+//! ```
+
+use std::process::ExitCode;
+
+use clap::Args;
+use gait_core::app::files::{PanelSpec, PhaseTrajectory, Trajectories};
+use gait_core::app::plots::{
+    ContactShape, ContactStyle, SegmentStyle, StickFigureData, StickFrame, StickStyle,
+};
+use gait_core::app::{AppConfig, GaitPlugin, ModelArgs, RunFailure};
+use plotters::style::RGBColor;
+
+use crate::config::{FormulationKind, RunConfig, StyleKind};
+use crate::gait::{GaitError, GaitResult, resample, solve_default};
+use crate::model::{Contact, CrutchModel};
+use crate::summary::Summary;
+
+/// The command line of `crutch-model`.
+pub type Cli = gait_core::app::Cli<CrutchArgs>;
+/// The options of every `crutch-model` run.
+pub type CommonArgs = gait_core::app::CommonArgs<CrutchArgs>;
+
+/// The crutch model's own command-line options.
+#[derive(Debug, Clone, Default, Args)]
+pub struct CrutchArgs {
+    /// Gait style [default: two-phase].
+    #[arg(long, value_enum, global = true)]
+    pub style: Option<StyleKind>,
+    /// Dynamics formulation [default: partitioned].
+    #[arg(long, value_enum, global = true)]
+    pub formulation: Option<FormulationKind>,
+}
+
+impl ModelArgs for CrutchArgs {
+    type Config = RunConfig;
+    fn apply(&self, cfg: &mut RunConfig) {
+        if let Some(s) = self.style {
+            cfg.gait.style = s;
+        }
+        if let Some(f) = self.formulation {
+            cfg.gait.formulation = f;
+        }
+    }
+}
+
+/// The crutch model as a gait application.
+pub struct CrutchApp;
+
+/// `crutch-model`'s `main`.
+pub fn main() -> ExitCode {
+    gait_core::app::main(&CrutchApp)
+}
+
+/// Parses a `crutch-model` command line (the program name first).
+pub fn parse<I, T>(args: I) -> Result<Cli, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    Cli::try_parse_named(CrutchApp::NAME, CrutchApp::ABOUT, args)
+}
+
+/// Colour of the trunk (head–trunk segment) in the stick figures.
+pub const TRUNK_COLOR: RGBColor = RGBColor(0x1F, 0x3A, 0x93);
+/// Colour of the legs (+ KAFOs) in the stick figures.
+pub const LEG_COLOR: RGBColor = RGBColor(0xC0, 0x39, 0x2B);
+/// Colour of the arms + crutches in the stick figures.
+pub const CRUTCH_COLOR: RGBColor = RGBColor(0x1E, 0x8E, 0x3E);
+/// Colour of the foot-contact markers (filled triangles under the feet).
+pub const FOOT_CONTACT_COLOR: RGBColor = RGBColor(0xE6, 0x7E, 0x22);
+/// Colour of the crutch-contact markers (filled circles at the tips).
+pub const CRUTCH_CONTACT_COLOR: RGBColor = RGBColor(0x8E, 0x44, 0xAD);
+/// Radius of the head circle of the stick figures \[m\].
+pub const HEAD_RADIUS_M: f64 = 0.1;
+
+/// The columns of `trajectories.csv`: q (m, rad), q̇ (m/s, rad/s), τ
+/// [N m] and the contact forces \[N\] (ground reactions on feet and crutch
+/// tips, empty where the contact is open).
+pub const TRAJECTORY_COLUMNS: [&str; 15] = [
+    "x_m",
+    "y_m",
+    "sigma_rad",
+    "phi_rad",
+    "theta_rad",
+    "xdot_m_per_s",
+    "ydot_m_per_s",
+    "sigmadot_rad_per_s",
+    "phidot_rad_per_s",
+    "thetadot_rad_per_s",
+    "tau_nm",
+    "foot_lambda_x_n",
+    "foot_lambda_y_n",
+    "crutch_lambda_x_n",
+    "crutch_lambda_y_n",
+];
+
+/// The name of a contact in [`PhaseTrajectory::contacts`].
+fn contact_name(c: Contact) -> &'static str {
+    match c {
+        Contact::Foot => "feet",
+        Contact::Tip => "crutch tips",
+    }
+}
+
+/// The summary of a gait result (see [`Summary`]).
+pub fn summary_from(res: &GaitResult, cfg: &RunConfig) -> Summary {
+    let m = &res.metrics;
+    Summary {
+        status: format!("{:?}", res.status),
+        success: res.success(),
+        checks_passed: res.checks.all_passed,
+        objective: m.objective,
+        stride_length_m: m.stride_m,
+        cycle_time_s: m.cycle_s,
+        speed_m_per_s: m.speed_m_per_s,
+        step_lengths_m: m.step_lengths_m,
+        phase_names: m.phase_names.clone(),
+        phase_durations_s: m.phase_durations_s.clone(),
+        peak_shoulder_moment_nm: m.peak_shoulder_moment_nm,
+        impact_energy_loss_j: m.impact_energy_loss_j.clone(),
+        shoulder_work_j: m.shoulder_work_j,
+        work_energy_residual: res.checks.work_energy_residual,
+        iterations: res.iterations,
+        solve_seconds: res.solve_seconds,
+        nodes: res.intervals,
+        active_bounds: m.active_bounds.clone(),
+        double_support_s: m.double_support_s.clone(),
+        potential_impulse_n_s: m.potential_impulse_n_s.clone(),
+        mesh_history: res.mesh_history.clone(),
+        checks: serde_json::to_value(&res.checks).unwrap_or(serde_json::Value::Null),
+        ..failed_summary("", "", cfg)
+    }
+}
+
+/// The summary of a run that could not solve at all (`status` names why);
+/// every number is NaN (`null` in JSON).
+pub fn failed_summary(status: &str, message: &str, cfg: &RunConfig) -> Summary {
+    Summary {
+        status: status.into(),
+        success: false,
+        checks_passed: false,
+        objective: f64::NAN,
+        stride_length_m: f64::NAN,
+        cycle_time_s: f64::NAN,
+        speed_m_per_s: f64::NAN,
+        step_lengths_m: [f64::NAN; 2],
+        phase_names: vec![],
+        phase_durations_s: vec![],
+        peak_shoulder_moment_nm: f64::NAN,
+        impact_energy_loss_j: vec![],
+        shoulder_work_j: f64::NAN,
+        work_energy_residual: f64::NAN,
+        iterations: 0,
+        solve_seconds: 0.0,
+        nodes: 0,
+        transcription: cfg.mesh.transcription.name().into(),
+        style: cfg.gait.style.name().into(),
+        formulation: cfg.gait.formulation.name().into(),
+        prescribed_speed_m_per_s: cfg.gait.prescribed_speed_m_per_s,
+        prescribed_stride_m: cfg.gait.prescribed_stride_m,
+        active_bounds: vec![],
+        double_support_s: vec![],
+        potential_impulse_n_s: vec![],
+        mesh_history: vec![],
+        checks: serde_json::json!({ "error": message }),
+    }
+}
+
+/// Resamples a solved gait with [`resample`]: `per_phase` points per phase,
+/// evenly spaced in time (ends included), interpolated consistently with
+/// the transcription, in full coordinates and cycle time. Events are named
+/// after the strikes of the problem ("lift-off" for the
+/// velocity-continuous transitions of the four-phase style).
+pub fn trajectories(res: &GaitResult, per_phase: usize) -> Trajectories {
+    let gp = &res.gait;
+    let points = resample(gp, &res.solution, per_phase.max(2) - 1);
+    let mut out = Trajectories {
+        columns: TRAJECTORY_COLUMNS.map(String::from).into(),
+        ..Default::default()
+    };
+    for (k, info) in gp.phases.iter().enumerate() {
+        let contacts = info.phase.contacts();
+        let mut cols: Vec<Vec<f64>> = vec![vec![]; TRAJECTORY_COLUMNS.len()];
+        let mut time_s = vec![];
+        for s in points.iter().filter(|s| s.phase == k) {
+            time_s.push(s.t_cycle);
+            let row = s.q.iter().chain(&s.v).chain([&s.tau]);
+            for (c, v) in cols.iter_mut().zip(row) {
+                c.push(*v);
+            }
+            for (c, f) in &s.lambda {
+                let first = if *c == Contact::Foot { 11 } else { 13 };
+                cols[first].push(f[0]);
+                cols[first + 1].push(f[1]);
+            }
+        }
+        let values = cols
+            .into_iter()
+            .enumerate()
+            .map(|(j, c)| (j < 11 || !c.is_empty()).then_some(c))
+            .collect();
+        out.phases.push(PhaseTrajectory {
+            name: info.name.clone(),
+            contacts: contacts.iter().map(|&c| contact_name(c).into()).collect(),
+            time_s,
+            values,
+        });
+        let event = gp
+            .strikes
+            .iter()
+            .find(|e| e.pre_phase == k)
+            .map(|e| e.name.clone())
+            .unwrap_or_else(|| "lift-off".to_string());
+        out.events.push(event);
+    }
+    out
+}
+
+/// The stick figures of the cycle: `frames` instants evenly spaced in time
+/// (first and last included), each taken at the nearest sample, with the
+/// model's points and the contacts of its phase. The head circle is
+/// centred above the shoulder on the trunk axis, with its top at the
+/// subject's height H in the upright pose.
+pub fn stick_figures(
+    c: &Trajectories,
+    model: &CrutchModel,
+    frames: usize,
+    title: &str,
+) -> StickFigureData {
+    let seg = |label: &str, color, width| SegmentStyle {
+        label: label.into(),
+        color,
+        width,
+    };
+    let contact = |label: &str, color, shape| ContactStyle {
+        label: label.into(),
+        color,
+        shape,
+    };
+    let mut out = StickFigureData {
+        title: title.into(),
+        style: StickStyle {
+            segments: vec![
+                seg("trunk + head", TRUNK_COLOR, 3),
+                seg("legs + KAFOs", LEG_COLOR, 3),
+                seg("arms + crutches", CRUTCH_COLOR, 2),
+            ],
+            contacts: vec![
+                contact("foot contact", FOOT_CONTACT_COLOR, ContactShape::Triangle),
+                contact("crutch contact", CRUTCH_CONTACT_COLOR, ContactShape::Dot),
+            ],
+        },
+        frames: vec![],
+    };
+    let samples: Vec<(&PhaseTrajectory, usize)> = c
+        .phases
+        .iter()
+        .flat_map(|p| (0..p.time_s.len()).map(move |i| (p, i)))
+        .collect();
+    if samples.is_empty() || frames == 0 || c.columns.len() < 5 {
+        return out;
+    }
+    let t_of = |(p, i): (&PhaseTrajectory, usize)| p.time_s[i];
+    let (t0, t1) = (t_of(samples[0]), t_of(samples[samples.len() - 1]));
+    // head circle centred on the trunk axis, its top at the subject's height
+    // in the upright pose
+    let head_len = (1.0 - model.params.shoulder_height_frac) * model.params.height_m;
+    let head_offset = (head_len - HEAD_RADIUS_M).max(0.0);
+    let mut last: Option<usize> = None;
+    for k in 0..frames {
+        let t = if frames == 1 {
+            t0
+        } else {
+            t0 + (t1 - t0) * k as f64 / (frames - 1) as f64
+        };
+        let j = (0..samples.len())
+            .min_by(|&a, &b| {
+                let (ta, tb) = (t_of(samples[a]), t_of(samples[b]));
+                (ta - t).abs().total_cmp(&(tb - t).abs())
+            })
+            .unwrap_or(0);
+        if last == Some(j) {
+            continue;
+        }
+        last = Some(j);
+        let (p, i) = samples[j];
+        let q: [f64; 5] =
+            std::array::from_fn(|n| p.values[n].as_ref().map_or(f64::NAN, |v| v[i]));
+        let pts = model.points(&q);
+        let (sx, sy) = (pts.shoulder[0] - pts.hip[0], pts.shoulder[1] - pts.hip[1]);
+        let n = (sx * sx + sy * sy).sqrt().max(1e-9);
+        let head = [
+            pts.shoulder[0] + head_offset * sx / n,
+            pts.shoulder[1] + head_offset * sy / n,
+        ];
+        // the trunk line ends where it meets the head circle
+        let (dx, dy) = (head[0] - pts.shoulder[0], head[1] - pts.shoulder[1]);
+        let d = (dx * dx + dy * dy).sqrt();
+        let top = if d > HEAD_RADIUS_M {
+            [head[0] - HEAD_RADIUS_M * dx / d, head[1] - HEAD_RADIUS_M * dy / d]
+        } else {
+            pts.shoulder
+        };
+        let closed = |name: &str| p.contacts.iter().any(|c| c == name);
+        let mut contacts = vec![];
+        if closed(contact_name(Contact::Foot)) {
+            contacts.push((0, pts.foot));
+        }
+        if closed(contact_name(Contact::Tip)) {
+            contacts.push((1, pts.tip));
+        }
+        out.frames.push(StickFrame {
+            time_s: p.time_s[i],
+            label_x: pts.hip[0],
+            segments: vec![
+                (0, vec![pts.hip, pts.shoulder, top]),
+                (1, vec![pts.hip, pts.foot]),
+                (2, vec![pts.shoulder, pts.tip]),
+            ],
+            circles: vec![(0, head, HEAD_RADIUS_M)],
+            contacts,
+        });
+    }
+    out
+}
+
+/// The panels of `trajectories.svg`: positions, angles, linear and angular
+/// velocities, shoulder moment, contact forces, against time.
+pub fn trajectory_panels() -> Vec<PanelSpec> {
+    let deg = 180.0 / std::f64::consts::PI;
+    vec![
+        PanelSpec::new(
+            "q: CoM of arms + crutches",
+            "position [m]",
+            &[("x", "x_m", 1.0), ("y", "y_m", 1.0)],
+        ),
+        PanelSpec::new(
+            "q: segment angles",
+            "angle [deg]",
+            &[
+                ("sigma (crutches)", "sigma_rad", deg),
+                ("phi (trunk)", "phi_rad", deg),
+                ("theta (legs)", "theta_rad", deg),
+            ],
+        ),
+        PanelSpec::new(
+            "q-dot: linear velocities",
+            "velocity [m/s]",
+            &[("x-dot", "xdot_m_per_s", 1.0), ("y-dot", "ydot_m_per_s", 1.0)],
+        ),
+        PanelSpec::new(
+            "q-dot: angular velocities",
+            "rate [rad/s]",
+            &[
+                ("sigma-dot", "sigmadot_rad_per_s", 1.0),
+                ("phi-dot", "phidot_rad_per_s", 1.0),
+                ("theta-dot", "thetadot_rad_per_s", 1.0),
+            ],
+        ),
+        PanelSpec::new(
+            "tau: shoulder moment (both shoulders)",
+            "moment [N m]",
+            &[("tau", "tau_nm", 1.0)],
+        ),
+        PanelSpec::new(
+            "contact forces (ground reactions)",
+            "force [N]",
+            &[
+                ("feet lambda_x", "foot_lambda_x_n", 1.0),
+                ("feet lambda_y", "foot_lambda_y_n", 1.0),
+                ("crutches lambda_x", "crutch_lambda_x_n", 1.0),
+                ("crutches lambda_y", "crutch_lambda_y_n", 1.0),
+            ],
+        ),
+    ]
+}
+
+impl GaitPlugin for CrutchApp {
+    const NAME: &'static str = "crutch-model";
+    const ABOUT: &'static str = "Predictive simulation of swing-through crutch gait by optimal control.\n\n\
+        Solves the periodic gait cycle of a KAFO user on two forearm crutches (stance on the \
+        feet, crutch strike, swing on the crutches, foot strike), prints the solver's iteration \
+        log and a summary beside the published values, and writes summary.json, solution.json, \
+        trajectories.csv, stick_figures.svg and trajectories.svg to the output directory.";
+    type Config = RunConfig;
+    type Args = CrutchArgs;
+    type Summary = Summary;
+    type Solved = GaitResult;
+    type Warm = ocp_core::Solution;
+
+    fn describe(&self, cfg: &RunConfig) -> String {
+        format!(
+            "style {}, formulation {}",
+            cfg.gait.style.name(),
+            cfg.gait.formulation.name()
+        )
+    }
+
+    fn solve(
+        &self,
+        cfg: &RunConfig,
+        warm: Option<&ocp_core::Solution>,
+    ) -> Result<GaitResult, RunFailure> {
+        solve_default(&cfg.model, cfg, warm).map_err(|e| match e {
+            // found while building the problem, before any solve
+            GaitError::Param(_) | GaitError::Settings { .. } => RunFailure::Config(e.to_string()),
+            GaitError::Style(_) => RunFailure::Unsolved {
+                status: "StyleError".into(),
+                message: e.to_string(),
+            },
+            GaitError::Ocp(_) => RunFailure::Unsolved {
+                status: "OcpError".into(),
+                message: e.to_string(),
+            },
+        })
+    }
+
+    fn summary(&self, cfg: &RunConfig, solved: &GaitResult) -> Summary {
+        summary_from(solved, cfg)
+    }
+
+    fn failed_summary(&self, cfg: &RunConfig, status: &str, message: &str) -> Summary {
+        failed_summary(status, message, cfg)
+    }
+
+    fn into_warm(&self, solved: GaitResult) -> ocp_core::Solution {
+        solved.solution
+    }
+
+    fn solution_json(&self, solved: &GaitResult) -> Option<serde_json::Value> {
+        serde_json::to_value(&solved.solution).ok()
+    }
+
+    fn trajectories(&self, cfg: &RunConfig, solved: &GaitResult) -> Trajectories {
+        trajectories(solved, cfg.output().resample_points_per_phase)
+    }
+
+    fn trajectory_panels(&self) -> Vec<PanelSpec> {
+        trajectory_panels()
+    }
+
+    fn stick_figures(&self, cfg: &RunConfig, traj: &Trajectories, title: &str) -> StickFigureData {
+        match CrutchModel::new(&cfg.model) {
+            Ok(model) => stick_figures(traj, &model, cfg.output.stick_frames, title),
+            // no frames: the figure reports that it has nothing to draw
+            Err(_) => StickFigureData::default(),
+        }
+    }
+
+    fn figure_title(&self, s: &Summary) -> String {
+        format!(
+            "{} {} gait cycle: stride {:.2} m, cycle {:.2} s, J = {:.1} ({})",
+            s.style, s.formulation, s.stride_length_m, s.cycle_time_s, s.objective, s.status
+        )
+    }
+
+    fn report(&self, s: &Summary) -> String {
+        let mut r = s.comparison_table();
+        if !s.active_bounds.is_empty() {
+            r.push_str(&format!("active bounds: {}\n", s.active_bounds.join(", ")));
+        }
+        r
+    }
+
+    fn checks_failed_warning(&self) -> String {
+        "a post-check of spec §5.8 failed; see \"checks\" in summary.json".into()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::TranscriptionKind;
+    use crate::params::CrutchParameters;
+    use gait_core::app::files::{RunFigures, write_all};
+    use gait_core::app::plots::{MARKER_COLOR, svg_census, svg_color};
+    use gait_core::app::{Command, RUN_FILES};
+    use std::path::PathBuf;
+
+    #[test]
+    fn clap_definition_is_consistent() {
+        Cli::command_named(CrutchApp::NAME, CrutchApp::ABOUT).debug_assert();
+    }
+
+    #[test]
+    fn overrides_apply() {
+        let cli = parse([
+            "crutch-model",
+            "--nodes",
+            "8",
+            "--transcription",
+            "trapezoidal",
+            "--style",
+            "four-phase",
+            "--formulation",
+            "full",
+            "--out",
+            "/tmp/x",
+        ])
+        .unwrap();
+        let c = cli.common.resolve().unwrap();
+        assert_eq!(c.mesh.fixed_intervals, Some(8));
+        assert_eq!(c.mesh.schedule(), vec![8]);
+        assert_eq!(c.mesh.transcription, TranscriptionKind::Trapezoidal);
+        assert_eq!(c.gait.style, StyleKind::FourPhase);
+        assert_eq!(c.gait.formulation, FormulationKind::Full);
+        assert_eq!(c.output.dir, PathBuf::from("/tmp/x"));
+        assert!(cli.command.is_none());
+    }
+
+    #[test]
+    fn sweep_subcommand_parses_params_and_global_options() {
+        let cli = parse([
+            "crutch-model",
+            "sweep",
+            "--param",
+            "model.body_mass_kg=60:80:3",
+            "--param",
+            "gait.bounds.l2_m.0=0.2:0.4:2",
+            "--nodes",
+            "10",
+            "--style",
+            "four-phase",
+        ])
+        .unwrap();
+        let Some(Command::Sweep(s)) = cli.command else {
+            panic!("no sweep")
+        };
+        assert_eq!(s.params.len(), 2);
+        assert_eq!(s.params[1].values(), vec![0.2, 0.4]);
+        assert_eq!(cli.common.nodes, Some(10));
+        assert_eq!(cli.common.model.style, Some(StyleKind::FourPhase));
+        assert!(parse(["crutch-model", "sweep"]).is_err());
+        assert!(parse(["crutch-model", "sweep", "--param", "a=1:2"]).is_err());
+        assert!(parse(["crutch-model", "--style", "hop"]).is_err());
+    }
+
+    /// A kinematically simple cycle: the model placed in a sequence of poses
+    /// (not a solution of the dynamics), to exercise the output code.
+    fn cycle(model: &CrutchModel) -> Trajectories {
+        let d = &model.derived;
+        let mk = |name: &str, t0: f64, foot: bool, n: usize, sign: f64| {
+            let mut cols: Vec<Vec<f64>> = vec![vec![]; TRAJECTORY_COLUMNS.len()];
+            for i in 0..n {
+                let s = i as f64 / (n - 1) as f64;
+                let th = sign * (0.4 - 0.8 * s);
+                let q = [s, d.l3 + d.l2s - d.d1s, -th, -0.05, th];
+                let v = [1.0, 0.0, 0.8, 0.0, -0.8];
+                let f = [0.0, 700.0];
+                let row = q.iter().chain(&v).chain([&(10.0 * s)]).chain(&f).chain(&f);
+                for (c, x) in cols.iter_mut().zip(row) {
+                    c.push(*x);
+                }
+            }
+            let open = if foot { 13..15 } else { 11..13 };
+            PhaseTrajectory {
+                name: name.into(),
+                contacts: vec![contact_name(if foot { Contact::Foot } else { Contact::Tip }).into()],
+                time_s: (0..n).map(|i| t0 + i as f64 / (n - 1) as f64).collect(),
+                values: cols
+                    .into_iter()
+                    .enumerate()
+                    .map(|(j, c)| (!open.contains(&j)).then_some(c))
+                    .collect(),
+            }
+        };
+        Trajectories {
+            columns: TRAJECTORY_COLUMNS.map(String::from).into(),
+            phases: vec![
+                mk("stance-on-feet", 0.0, true, 30, 1.0),
+                mk("swing-on-crutches", 1.0, false, 30, -1.0),
+            ],
+            events: vec!["crutch strike".into(), "foot strike".into()],
+        }
+    }
+
+    #[test]
+    fn writes_all_files_with_panels_and_markers() {
+        let model = CrutchModel::new(&CrutchParameters::default()).unwrap();
+        let c = cycle(&model);
+        let dir = std::env::temp_dir().join(format!("crutch_out_{}", std::process::id()));
+        let summary = crate::summary::tests_support::example();
+        let stick = |t: &Trajectories, title: &str| stick_figures(t, &model, 10, title);
+        let figures = RunFigures {
+            title: CrutchApp.figure_title(&summary),
+            panels: trajectory_panels(),
+            stick: &stick,
+        };
+        let sol = serde_json::json!({"x": 1});
+        let files = write_all(&dir, &summary, Some(&sol), Some((&c, &figures))).unwrap();
+        assert_eq!(files.len(), RUN_FILES.len());
+        let csv = std::fs::read_to_string(dir.join("trajectories.csv")).unwrap();
+        assert_eq!(csv.lines().count(), 61);
+        assert!(csv.starts_with(
+            "phase,t_s,x_m,y_m,sigma_rad,phi_rad,theta_rad,xdot_m_per_s,ydot_m_per_s,\
+             sigmadot_rad_per_s,phidot_rad_per_s,thetadot_rad_per_s,tau_nm,\
+             foot_lambda_x_n,foot_lambda_y_n,crutch_lambda_x_n,crutch_lambda_y_n\n"
+        ));
+        let row = csv.lines().nth(1).unwrap();
+        assert_eq!(row.split(',').count(), 17);
+        assert!(row.ends_with(",,"), "crutch forces empty in stance: {row}");
+        let svg = std::fs::read_to_string(dir.join("trajectories.svg")).unwrap();
+        let cen = svg_census(&svg);
+        // 6 panels × 2 event markers
+        assert_eq!(cen.polylines_by_color[&svg_color(MARKER_COLOR)], 12);
+        for t in [
+            "q: segment angles",
+            "tau: shoulder moment (both shoulders)",
+            "contact forces (ground reactions)",
+            "q-dot: angular velocities",
+            "crutches lambda_y",
+        ] {
+            assert!(cen.texts.iter().any(|x| x == t), "missing {t}");
+        }
+        assert_eq!(
+            cen.texts.iter().filter(|t| *t == "crutch strike").count(),
+            6
+        );
+        let stick = svg_census(&std::fs::read_to_string(dir.join("stick_figures.svg")).unwrap());
+        let n = |col| stick.polylines_by_color[&svg_color(col)];
+        // 10 frames plus the legend sample
+        assert_eq!(n(TRUNK_COLOR), 10 + 1);
+        assert_eq!(n(LEG_COLOR), 10 + 1);
+        assert_eq!(n(CRUTCH_COLOR), 10 + 1);
+        // one head per frame; contact markers in the phases they close
+        assert_eq!(stick.circles_by_fill.values().sum::<usize>() > 0, true);
+        let foot = stick.polygons_by_fill[&svg_color(FOOT_CONTACT_COLOR)];
+        let tip = stick.circles_by_fill[&svg_color(CRUTCH_CONTACT_COLOR)];
+        assert_eq!(foot + tip, 10 + 2, "one marker per frame, plus the legend's");
+        for label in ["trunk + head", "legs + KAFOs", "arms + crutches", "crutch contact"] {
+            assert!(stick.texts.iter().any(|t| t == label), "missing {label}");
+        }
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(s["style"], "two-phase");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn inconsistent_samples_are_an_error_but_summary_is_written() {
+        let model = CrutchModel::new(&CrutchParameters::default()).unwrap();
+        let mut c = cycle(&model);
+        c.phases[1].values[10].as_mut().unwrap().pop();
+        let dir = std::env::temp_dir().join(format!("crutch_out_bad_{}", std::process::id()));
+        let summary = crate::summary::tests_support::example();
+        let stick = |t: &Trajectories, title: &str| stick_figures(t, &model, 10, title);
+        let figures = RunFigures {
+            title: "t".into(),
+            panels: trajectory_panels(),
+            stick: &stick,
+        };
+        let e = write_all(&dir, &summary, None, Some((&c, &figures))).unwrap_err();
+        assert!(e.to_string().contains("tau_nm"), "{e}");
+        assert!(dir.join("summary.json").exists());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// The summary of a failed run carries the configuration's names and
+    /// NaN numbers.
+    #[test]
+    fn failed_summary_names_the_configuration() {
+        let mut cfg = RunConfig::default();
+        cfg.gait.style = StyleKind::FourPhase;
+        let s = CrutchApp.failed_summary(&cfg, "OcpError", "bad mesh");
+        assert_eq!((s.style.as_str(), s.status.as_str()), ("four-phase", "OcpError"));
+        assert!(s.objective.is_nan() && !s.success);
+        assert_eq!(s.checks["error"], "bad mesh");
+    }
+}
