@@ -561,7 +561,8 @@ mod tests {
                 let q = [s, d.l3 + d.l2s - d.d1s, -th, -0.05, th];
                 let v = [1.0, 0.0, 0.8, 0.0, -0.8];
                 let f = [0.0, 700.0];
-                let row = q.iter().chain(&v).chain([&(10.0 * s)]).chain(&f).chain(&f);
+                let tau = [10.0 * s];
+                let row = q.iter().chain(&v).chain(&tau).chain(&f).chain(&f);
                 for (c, x) in cols.iter_mut().zip(row) {
                     c.push(*x);
                 }
