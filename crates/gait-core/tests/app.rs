@@ -366,6 +366,7 @@ fn sweep_args(params: &[&str]) -> SweepArgs {
 }
 
 fn cfg_in(dir: &Path) -> TestConfig {
+    std::fs::create_dir_all(dir).unwrap();
     let mut c = TestConfig::default();
     c.output.dir = dir.to_path_buf();
     c
@@ -534,9 +535,13 @@ fn command_line_overrides_and_limits() {
         let e = cli.common.resolve().unwrap_err().to_string();
         assert!(e.contains("--nodes") && !e.contains("initial_intervals"), "{e}");
     }
-    let cli = parse(&["test-model", "--out", ""]).unwrap();
-    assert!(cli.common.resolve().unwrap_err().to_string().contains("--out"));
-    let cli = parse(&["test-model", "--mass", "-1"]).unwrap();
+    // clap refuses an empty path; a CommonArgs built otherwise is checked
+    let args = CommonArgs::<TestArgs> {
+        out: Some(PathBuf::new()),
+        ..Default::default()
+    };
+    assert!(args.resolve().unwrap_err().to_string().contains("--out"));
+    let cli = parse(&["test-model", "--mass=-1"]).unwrap();
     assert!(cli.common.resolve().unwrap_err().to_string().contains("model.mass_kg"));
     assert!(parse(&["test-model", "--transcription", "euler"]).is_err());
     assert!(parse(&["test-model", "sweep"]).is_err());
@@ -774,6 +779,7 @@ fn sweep_exit_statuses() {
     assert!(!dir.join("sweep.csv").exists() && !dir.join("sweep.jsonl").exists());
     let bad_key = sweep_args(&["model.no_such_key=1:2:2"]);
     assert_eq!(run_sweep("test-model", &points, &cfg, &bad_key), EXIT_BAD_CONFIG);
+    assert!(!dir.join("sweep.jsonl").exists(), "a refused sweep left its progress file");
 
     let mut failing = cfg.clone();
     failing.solver.max_iter = 1;

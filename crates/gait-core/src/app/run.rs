@@ -173,12 +173,13 @@ impl<P: GaitPlugin> PointSolver for PluginPoints<'_, P> {
 }
 
 /// Runs a sweep and writes `sweep.csv`, `sweep.svg` and `sweep.json` to
-/// `output.dir`. Returns the exit status: [`EXIT_OK`] if at least one
+/// `output.dir` (the grid and its paths are checked before the progress
+/// file is opened, so a refused sweep leaves no trace). Returns the exit status: [`EXIT_OK`] if at least one
 /// point converged, [`EXIT_SOLVE_FAILED`] if none did, [`EXIT_BAD_CONFIG`]
 /// for a bad parameter or grid (before any solve), [`EXIT_OUTPUT_FAILED`]
 /// if a file could not be written.
 pub fn run_sweep<S: PointSolver>(name: &str, solver: &S, cfg: &S::Config, args: &SweepArgs) -> u8 {
-    let grid = match sweep::check_grid(&args.params) {
+    let grid = match sweep::check_params(cfg, &args.params) {
         Ok(n) => n,
         Err(e) => {
             eprintln!("error: {e}");

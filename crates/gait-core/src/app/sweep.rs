@@ -180,6 +180,27 @@ pub fn check_grid(params: &[ParamRange]) -> Result<usize, ConfigError> {
     })
 }
 
+/// Checks a sweep's parameters against its base configuration before
+/// anything is solved or written: [`check_grid`], and every path a numeric
+/// key of the configuration (an optional key absent from the base must be
+/// settable). Returns the number of points.
+pub fn check_params<C: AppConfig>(base: &C, params: &[ParamRange]) -> Result<usize, ConfigError> {
+    let n = check_grid(params)?;
+    for p in params {
+        if base.value_at(&p.path).is_none() {
+            // optional keys are absent from the tree: try setting them
+            base.with_value(&p.path, p.start).map_err(|e| match e {
+                ConfigError::Invalid { .. } => ConfigError::BadPath {
+                    path: p.path.clone(),
+                    reason: e.to_string(),
+                },
+                other => other,
+            })?;
+        }
+    }
+    Ok(n)
+}
+
 /// What solving one point returns to the sweep.
 #[derive(Clone, Debug)]
 pub struct PointOutcome<W, S> {
@@ -334,19 +355,7 @@ pub fn run_resuming<S: PointSolver>(
     on_row: &(dyn Fn(&SweepRow<S::Summary>) + Sync),
     shard: Shard,
 ) -> Result<Vec<SweepRow<S::Summary>>, ConfigError> {
-    check_grid(params)?;
-    for p in params {
-        if base.value_at(&p.path).is_none() {
-            // optional keys are absent from the tree: try setting them
-            base.with_value(&p.path, p.start).map_err(|e| match e {
-                ConfigError::Invalid { .. } => ConfigError::BadPath {
-                    path: p.path.clone(),
-                    reason: e.to_string(),
-                },
-                other => other,
-            })?;
-        }
-    }
+    check_params(base, params)?;
     let first = params[0].values();
     // Combinations of the other parameters: one chain each.
     let mut combos: Vec<Vec<f64>> = vec![vec![]];
