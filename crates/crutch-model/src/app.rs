@@ -298,8 +298,7 @@ pub fn stick_figures(
         }
         last = Some(j);
         let (p, i) = samples[j];
-        let q: [f64; 5] =
-            std::array::from_fn(|n| p.values[n].as_ref().map_or(f64::NAN, |v| v[i]));
+        let q: [f64; 5] = std::array::from_fn(|n| p.values[n].as_ref().map_or(f64::NAN, |v| v[i]));
         let pts = model.points(&q);
         let (sx, sy) = (pts.shoulder[0] - pts.hip[0], pts.shoulder[1] - pts.hip[1]);
         let n = (sx * sx + sy * sy).sqrt().max(1e-9);
@@ -311,7 +310,10 @@ pub fn stick_figures(
         let (dx, dy) = (head[0] - pts.shoulder[0], head[1] - pts.shoulder[1]);
         let d = (dx * dx + dy * dy).sqrt();
         let top = if d > HEAD_RADIUS_M {
-            [head[0] - HEAD_RADIUS_M * dx / d, head[1] - HEAD_RADIUS_M * dy / d]
+            [
+                head[0] - HEAD_RADIUS_M * dx / d,
+                head[1] - HEAD_RADIUS_M * dy / d,
+            ]
         } else {
             pts.shoulder
         };
@@ -360,7 +362,10 @@ pub fn trajectory_panels() -> Vec<PanelSpec> {
         PanelSpec::new(
             "q-dot: linear velocities",
             "velocity [m/s]",
-            &[("x-dot", "xdot_m_per_s", 1.0), ("y-dot", "ydot_m_per_s", 1.0)],
+            &[
+                ("x-dot", "xdot_m_per_s", 1.0),
+                ("y-dot", "ydot_m_per_s", 1.0),
+            ],
         ),
         PanelSpec::new(
             "q-dot: angular velocities",
@@ -570,7 +575,9 @@ mod tests {
             let open = if foot { 13..15 } else { 11..13 };
             PhaseTrajectory {
                 name: name.into(),
-                contacts: vec![contact_name(if foot { Contact::Foot } else { Contact::Tip }).into()],
+                contacts: vec![
+                    contact_name(if foot { Contact::Foot } else { Contact::Tip }).into(),
+                ],
                 time_s: (0..n).map(|i| t0 + i as f64 / (n - 1) as f64).collect(),
                 values: cols
                     .into_iter()
@@ -641,8 +648,17 @@ mod tests {
         assert_eq!(stick.circles_by_fill.values().sum::<usize>() > 0, true);
         let foot = stick.polygons_by_fill[&svg_color(FOOT_CONTACT_COLOR)];
         let tip = stick.circles_by_fill[&svg_color(CRUTCH_CONTACT_COLOR)];
-        assert_eq!(foot + tip, 10 + 2, "one marker per frame, plus the legend's");
-        for label in ["trunk + head", "legs + KAFOs", "arms + crutches", "crutch contact"] {
+        assert_eq!(
+            foot + tip,
+            10 + 2,
+            "one marker per frame, plus the legend's"
+        );
+        for label in [
+            "trunk + head",
+            "legs + KAFOs",
+            "arms + crutches",
+            "crutch contact",
+        ] {
             assert!(stick.texts.iter().any(|t| t == label), "missing {label}");
         }
         let s: serde_json::Value =
@@ -678,7 +694,10 @@ mod tests {
         let mut cfg = RunConfig::default();
         cfg.gait.style = StyleKind::FourPhase;
         let s = CrutchApp.failed_summary(&cfg, "OcpError", "bad mesh");
-        assert_eq!((s.style.as_str(), s.status.as_str()), ("four-phase", "OcpError"));
+        assert_eq!(
+            (s.style.as_str(), s.status.as_str()),
+            ("four-phase", "OcpError")
+        );
         assert!(s.objective.is_nan() && !s.success);
         assert_eq!(s.checks["error"], "bad mesh");
     }

@@ -368,10 +368,14 @@ impl RunSummary for Summary {
         }
         let stride = Some(("stride L1+L2", "stride [m]"));
         vec![
-            q("J", 12, Some(("objective J", "J [N^2 m s/m]")), |s| s.objective),
+            q("J", 12, Some(("objective J", "J [N^2 m s/m]")), |s| {
+                s.objective
+            }),
             q("stride", 8, stride, |s| s.stride_length_m),
             q("cycle", 8, None, |s| s.cycle_time_s),
-            q("speed", 8, Some(("average speed", "speed [m/s]")), |s| s.speed_m_per_s),
+            q("speed", 8, Some(("average speed", "speed [m/s]")), |s| {
+                s.speed_m_per_s
+            }),
         ]
     }
 }

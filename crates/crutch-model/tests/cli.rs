@@ -460,7 +460,10 @@ fn sweep_in_which_every_point_fails_exits_1_and_marks_the_points() {
     let lines: Vec<&str> = csv.lines().collect();
     let ranges: Vec<gait_core::app::ParamRange> =
         params.iter().map(|p| p.parse().unwrap()).collect();
-    assert_eq!(lines[0], gait_core::app::sweep::csv_header::<crutch_model::summary::Summary>(&ranges).join(","));
+    assert_eq!(
+        lines[0],
+        gait_core::app::sweep::csv_header::<crutch_model::summary::Summary>(&ranges).join(",")
+    );
     assert!(!lines[0].contains(' '), "{}", lines[0]);
     assert_eq!(lines.len(), 3, "{csv}");
     let ncol = lines[0].split(',').count();

@@ -16,8 +16,10 @@ const FRAMES: usize = 8;
 /// Pixels per metre.
 const SCALE: f64 = 200.0;
 
+/// Writes `text` to `path` atomically (the application layer's
+/// [`crate::app::files::write_text`]).
 fn write(path: PathBuf, text: &str) -> Result<PathBuf> {
-    std::fs::write(&path, text).map_err(|e| GaitError::Output {
+    crate::app::files::write_text(&path, text).map_err(|e| GaitError::Output {
         path: path.display().to_string(),
         reason: e.to_string(),
     })?;

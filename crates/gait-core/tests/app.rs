@@ -10,9 +10,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use gait_core::app::config::{ConfigError, check_key_docs, check_pair_lengths, invalid};
 use gait_core::app::files::{PanelSpec, PhaseTrajectory, RunFigures, Trajectories, write_all};
-use gait_core::app::plots::{
-    SegmentStyle, StickFigureData, StickFrame, StickStyle, svg_census,
-};
+use gait_core::app::plots::{SegmentStyle, StickFigureData, StickFrame, StickStyle, svg_census};
 use gait_core::app::run::{PluginPoints, check_output_dir, run_merge, run_single, run_sweep};
 use gait_core::app::summary::{RunSummary, SweepQuantity, csv_num};
 use gait_core::app::sweep::{
@@ -82,31 +80,18 @@ const DOCS: &[KeyDoc] = &[
 impl AppConfig for TestConfig {
     const PROGRAM: &'static str = "test-model";
     const MODEL_KEY_DOCS: &'static [KeyDoc] = DOCS;
-    fn mesh(&self) -> &MeshConfig {
-        &self.mesh
-    }
-    fn mesh_mut(&mut self) -> &mut MeshConfig {
-        &mut self.mesh
-    }
-    fn solver(&self) -> &SolverConfig {
-        &self.solver
-    }
-    fn solver_mut(&mut self) -> &mut SolverConfig {
-        &mut self.solver
-    }
-    fn output(&self) -> &OutputConfig {
-        &self.output
-    }
-    fn output_mut(&mut self) -> &mut OutputConfig {
-        &mut self.output
-    }
+    gait_core::shared_sections!();
     fn validate_model(&self) -> Result<(), ConfigError> {
         let m = &self.model;
         if !(m.mass_kg.is_finite() && m.mass_kg > 1.0 && m.mass_kg < 1e4) {
             return Err(invalid("model.mass_kg", m.mass_kg, "a mass in (1, 1e4) kg"));
         }
         if !(m.offset_m >= 0.0) {
-            return Err(invalid("model.offset_m", m.offset_m, "a non-negative offset"));
+            return Err(invalid(
+                "model.offset_m",
+                m.offset_m,
+                "a non-negative offset",
+            ));
         }
         let [lo, hi] = m.bounds.span_m;
         if lo > hi {
@@ -219,7 +204,11 @@ impl PointSolver for Analytic {
                 note: None,
             };
         }
-        let s = summary("Success", m * m + c.model.offset_m, warm.copied().unwrap_or(0.0) + 1.0);
+        let s = summary(
+            "Success",
+            m * m + c.model.offset_m,
+            warm.copied().unwrap_or(0.0) + 1.0,
+        );
         PointOutcome {
             status: "Success".into(),
             summary: Some(s),
@@ -266,7 +255,9 @@ impl GaitPlugin for TestApp {
     fn solve(&self, cfg: &TestConfig, _warm: Option<&f64>) -> Result<TestSummary, RunFailure> {
         let m = cfg.model.mass_kg;
         if m > 1000.0 {
-            return Err(RunFailure::Config("model.mass_kg too large to build".into()));
+            return Err(RunFailure::Config(
+                "model.mass_kg too large to build".into(),
+            ));
         }
         if cfg.model.offset_m == 0.5 {
             return Err(RunFailure::Unsolved {
@@ -406,14 +397,20 @@ fn unknown_keys_and_bad_values_name_the_field() {
     for (text, field) in [
         ("[model]\nmass_kg = -3.0\n", "model.mass_kg"),
         ("[model]\nmass_kg = 1e-300\n", "model.mass_kg"),
-        ("[model.bounds]\nspan_m = [1.0, 0.0]\n", "model.bounds.span_m"),
+        (
+            "[model.bounds]\nspan_m = [1.0, 0.0]\n",
+            "model.bounds.span_m",
+        ),
         ("[mesh]\ninitial_intervals = 1\n", "mesh.initial_intervals"),
         ("[mesh]\nmax_intervals = 100000\n", "mesh.max_intervals"),
         ("[mesh]\nrefinement_factor = 1\n", "mesh.refinement_factor"),
         ("[solver]\ntol = -1.0\n", "solver.tol"),
         ("[solver]\nmax_iter = 0\n", "solver.max_iter"),
         ("[output]\ndir = \"\"\n", "output.dir"),
-        ("[output]\nstick_frames = 100000000000\n", "output.stick_frames"),
+        (
+            "[output]\nstick_frames = 100000000000\n",
+            "output.stick_frames",
+        ),
         (
             "[output]\nresample_points_per_phase = 100000000000\n",
             "output.resample_points_per_phase",
@@ -445,7 +442,11 @@ fn pairs_that_are_not_pairs_are_refused_naming_the_field() {
 fn relative_paths_resolve_against_the_config_file() {
     let dir = tmpdir("relative");
     let file = dir.join("cfg.toml");
-    std::fs::write(&file, "[model]\nguess = \"g.json\"\n[output]\ndir = \"out\"\n").unwrap();
+    std::fs::write(
+        &file,
+        "[model]\nguess = \"g.json\"\n[output]\ndir = \"out\"\n",
+    )
+    .unwrap();
     let c = TestConfig::from_file(&file).unwrap();
     assert_eq!(c.output.dir, dir.join("out"));
     assert_eq!(c.model.guess.as_deref(), dir.join("g.json").to_str());
@@ -465,19 +466,30 @@ fn relative_paths_resolve_against_the_config_file() {
 #[test]
 fn dotted_paths_set_numeric_keys() {
     let c = TestConfig::default();
-    assert_eq!(c.with_value("model.mass_kg", 80.0).unwrap().model.mass_kg, 80.0);
+    assert_eq!(
+        c.with_value("model.mass_kg", 80.0).unwrap().model.mass_kg,
+        80.0
+    );
     let c2 = c.with_value("model.bounds.span_m.0", 0.35).unwrap();
     assert_eq!(c2.model.bounds.span_m, [0.35, 1.0]);
     assert_eq!(c2.value_at("model.bounds.span_m.0"), Some(0.35));
     assert_eq!(
-        c.with_value("mesh.initial_intervals", 10.0).unwrap().mesh.initial_intervals,
+        c.with_value("mesh.initial_intervals", 10.0)
+            .unwrap()
+            .mesh
+            .initial_intervals,
         10
     );
     let c3 = c.with_value("model.speed_m_per_s", 0.7).unwrap();
     assert_eq!(c3.model.speed_m_per_s, Some(0.7));
     let c4 = c.with_value("mesh.fixed_intervals", 30.0).unwrap();
     assert_eq!(c4.mesh.fixed_intervals, Some(30));
-    for bad in ["model.nope", "mesh.transcription", "model..mass_kg", "model.bounds.span_m.7"] {
+    for bad in [
+        "model.nope",
+        "mesh.transcription",
+        "model..mass_kg",
+        "model.bounds.span_m.7",
+    ] {
         assert!(
             matches!(c.with_value(bad, 1.0), Err(ConfigError::BadPath { .. })),
             "{bad}"
@@ -527,13 +539,19 @@ fn command_line_overrides_and_limits() {
     .unwrap();
     let c = cli.common.resolve().unwrap();
     assert_eq!(c.mesh.schedule(), vec![8]);
-    assert_eq!(c.mesh.transcription, ocp_core::TranscriptionKind::Trapezoidal);
+    assert_eq!(
+        c.mesh.transcription,
+        ocp_core::TranscriptionKind::Trapezoidal
+    );
     assert_eq!(c.model.mass_kg, 60.0);
     assert_eq!(c.output.dir, PathBuf::from("/tmp/x"));
     for nodes in ["0", "100000"] {
         let cli = parse(&["test-model", "--nodes", nodes]).unwrap();
         let e = cli.common.resolve().unwrap_err().to_string();
-        assert!(e.contains("--nodes") && !e.contains("initial_intervals"), "{e}");
+        assert!(
+            e.contains("--nodes") && !e.contains("initial_intervals"),
+            "{e}"
+        );
     }
     // clap refuses an empty path; a CommonArgs built otherwise is checked
     let args = CommonArgs::<TestArgs> {
@@ -542,11 +560,24 @@ fn command_line_overrides_and_limits() {
     };
     assert!(args.resolve().unwrap_err().to_string().contains("--out"));
     let cli = parse(&["test-model", "--mass=-1"]).unwrap();
-    assert!(cli.common.resolve().unwrap_err().to_string().contains("model.mass_kg"));
+    assert!(
+        cli.common
+            .resolve()
+            .unwrap_err()
+            .to_string()
+            .contains("model.mass_kg")
+    );
     assert!(parse(&["test-model", "--transcription", "euler"]).is_err());
     assert!(parse(&["test-model", "sweep"]).is_err());
     assert!(parse(&["test-model", "sweep", "--param", "a=1:2"]).is_err());
-    let cli = parse(&["test-model", "sweep", "--param", "model.mass_kg=1:2:2", "--mass", "3"]);
+    let cli = parse(&[
+        "test-model",
+        "sweep",
+        "--param",
+        "model.mass_kg=1:2:2",
+        "--mass",
+        "3",
+    ]);
     assert!(matches!(cli.unwrap().command, Some(Command::Sweep(_))));
     let cli = parse(&["test-model", "sweep", "merge", "a", "b", "--out", "c"]).unwrap();
     let Some(Command::Sweep(s)) = cli.command else {
@@ -563,7 +594,15 @@ fn parse_ranges() {
     assert_eq!(r.path, "model.mass_kg");
     assert_eq!(r.values(), vec![60.0, 70.0, 80.0, 90.0]);
     assert_eq!(p("a.b.0=0.2:0.2:1").values(), vec![0.2]);
-    for bad in ["x", "=1:2:3", "a=1:2", "a=1:b:3", "a=1:2:0", "a=1:2:-1", "a=inf:2:2"] {
+    for bad in [
+        "x",
+        "=1:2:3",
+        "a=1:2",
+        "a=1:b:3",
+        "a=1:2:0",
+        "a=1:2:-1",
+        "a=inf:2:2",
+    ] {
         assert!(bad.parse::<ParamRange>().is_err(), "{bad} accepted");
     }
     let e = "a=1:2".parse::<ParamRange>().unwrap_err();
@@ -580,8 +619,15 @@ fn grids_are_checked_before_solving() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("200 × 200") && e.contains("10000"), "{e}");
-    assert_eq!(check_grid(&[p("a=60:90:100"), p("b=0:4:100")]).unwrap(), 10_000);
-    for huge in ["a=1:2:100000000000", "a=1:2:18446744073709551615", "a=1:2:1e11"] {
+    assert_eq!(
+        check_grid(&[p("a=60:90:100"), p("b=0:4:100")]).unwrap(),
+        10_000
+    );
+    for huge in [
+        "a=1:2:100000000000",
+        "a=1:2:18446744073709551615",
+        "a=1:2:1e11",
+    ] {
         let e = huge.parse::<ParamRange>().unwrap_err().to_string();
         assert!(e.contains("10000"), "{huge}: {e}");
     }
@@ -595,12 +641,24 @@ fn sweep_chains_warm_start_and_record_failures() {
     let rows = run(&base, &params, &solver, None).unwrap();
     assert_eq!(rows.len(), 12);
     // offset -0.01 is invalid: recorded, not solved
-    let invalid: Vec<_> = rows.iter().filter(|r| r.status == "InvalidConfig").collect();
+    let invalid: Vec<_> = rows
+        .iter()
+        .filter(|r| r.status == "InvalidConfig")
+        .collect();
     assert_eq!(invalid.len(), 4);
-    assert!(invalid[0].error.as_ref().unwrap().contains("model.offset_m"));
+    assert!(
+        invalid[0]
+            .error
+            .as_ref()
+            .unwrap()
+            .contains("model.offset_m")
+    );
     assert_eq!(solver.calls.load(Ordering::Relaxed), 8 + 1);
     // 90 kg fails with its status, the sweep goes on
-    assert_eq!(rows.iter().filter(|r| r.status == "MaxIterations").count(), 2);
+    assert_eq!(
+        rows.iter().filter(|r| r.status == "MaxIterations").count(),
+        2
+    );
     // the base (70 kg) is solved cold and warm-starts the pivot 70 kg; 60 and
     // 80 are warm-started from the pivot, 90 (fails) from 80
     for r in rows.iter().filter(|r| r.success) {
@@ -637,20 +695,34 @@ fn sweep_chains_warm_start_and_record_failures() {
     for t in ["objective J", "stride"] {
         assert!(c.texts.iter().any(|x| x == t), "missing {t}");
     }
-    assert!(c.texts.iter().any(|x| x.starts_with("failed: ")), "{:?}", c.texts);
+    assert!(
+        c.texts.iter().any(|x| x.starts_with("failed: ")),
+        "{:?}",
+        c.texts
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn bad_path_is_rejected_before_solving() {
     let solver = analytic();
-    let e = run(&TestConfig::default(), &[p("model.no_such_key=1:2:2")], &solver, None)
-        .unwrap_err();
+    let e = run(
+        &TestConfig::default(),
+        &[p("model.no_such_key=1:2:2")],
+        &solver,
+        None,
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("no_such_key"), "{e}");
     assert_eq!(solver.calls.load(Ordering::Relaxed), 0);
     // an optional key absent from the default can be swept
-    let rows = run(&TestConfig::default(), &[p("model.speed_m_per_s=0.5:1.0:2")], &solver, None)
-        .unwrap();
+    let rows = run(
+        &TestConfig::default(),
+        &[p("model.speed_m_per_s=0.5:1.0:2")],
+        &solver,
+        None,
+    )
+    .unwrap();
     assert_eq!(rows.len(), 2);
 }
 
@@ -674,8 +746,16 @@ fn a_resumed_sweep_solves_only_the_unfinished_points() {
     let finished: Finished<TestSummary> = [(point_key(&kept.values), kept)].into();
     solver.calls.store(0, Ordering::Relaxed);
     reported.lock().unwrap().clear();
-    let again =
-        run_resuming(&base, &params, &solver, None, &finished, &report, Shard::ALL).unwrap();
+    let again = run_resuming(
+        &base,
+        &params,
+        &solver,
+        None,
+        &finished,
+        &report,
+        Shard::ALL,
+    )
+    .unwrap();
     assert_eq!(solver.calls.load(Ordering::Relaxed), 2 + 1);
     assert_eq!(again[0].summary.as_ref().unwrap().objective, -1.0);
     assert_eq!(again[1..], all[1..]);
@@ -775,19 +855,34 @@ fn sweep_exit_statuses() {
     let cfg = cfg_in(&dir);
     let points = PluginPoints(&TestApp);
     let dup = sweep_args(&["model.mass_kg=60:70:2", "model.mass_kg=80:90:2"]);
-    assert_eq!(run_sweep("test-model", &points, &cfg, &dup), EXIT_BAD_CONFIG);
+    assert_eq!(
+        run_sweep("test-model", &points, &cfg, &dup),
+        EXIT_BAD_CONFIG
+    );
     assert!(!dir.join("sweep.csv").exists() && !dir.join("sweep.jsonl").exists());
     let bad_key = sweep_args(&["model.no_such_key=1:2:2"]);
-    assert_eq!(run_sweep("test-model", &points, &cfg, &bad_key), EXIT_BAD_CONFIG);
-    assert!(!dir.join("sweep.jsonl").exists(), "a refused sweep left its progress file");
+    assert_eq!(
+        run_sweep("test-model", &points, &cfg, &bad_key),
+        EXIT_BAD_CONFIG
+    );
+    assert!(
+        !dir.join("sweep.jsonl").exists(),
+        "a refused sweep left its progress file"
+    );
 
     let mut failing = cfg.clone();
     failing.solver.max_iter = 1;
     let all_fail = sweep_args(&["model.mass_kg=60:80:2"]);
-    assert_eq!(run_sweep("test-model", &points, &failing, &all_fail), EXIT_SOLVE_FAILED);
+    assert_eq!(
+        run_sweep("test-model", &points, &failing, &all_fail),
+        EXIT_SOLVE_FAILED
+    );
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines[0], csv_header::<TestSummary>(&all_fail.params).join(","));
+    assert_eq!(
+        lines[0],
+        csv_header::<TestSummary>(&all_fail.params).join(",")
+    );
     assert_eq!(lines.len(), 3);
     assert!(lines[1..].iter().all(|l| l.contains(",false,")));
     let svg = svg_census(&std::fs::read_to_string(dir.join("sweep.svg")).unwrap());
@@ -825,13 +920,23 @@ fn sweep_resumes_from_its_progress_file() {
     assert_eq!(run_sweep("test-model", &points, &cfg, &args), EXIT_OK);
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     assert!(csv.contains(",123456.5,"), "{csv}");
-    assert_eq!(std::fs::read_to_string(&progress).unwrap().lines().count(), 3);
+    assert_eq!(
+        std::fs::read_to_string(&progress).unwrap().lines().count(),
+        3
+    );
     let other = sweep_args(&["model.mass_kg=60:90:2"]);
-    assert_eq!(run_sweep("test-model", &points, &cfg, &other), EXIT_BAD_CONFIG);
+    assert_eq!(
+        run_sweep("test-model", &points, &cfg, &other),
+        EXIT_BAD_CONFIG
+    );
     let mut restart = other.clone();
     restart.restart = true;
     assert_eq!(run_sweep("test-model", &points, &cfg, &restart), EXIT_OK);
-    assert!(!std::fs::read_to_string(dir.join("sweep.csv")).unwrap().contains("123456.5"));
+    assert!(
+        !std::fs::read_to_string(dir.join("sweep.csv"))
+            .unwrap()
+            .contains("123456.5")
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -844,7 +949,10 @@ fn sharded_sweeps_merge_to_the_unsharded_sweep() {
     let points = PluginPoints(&TestApp);
     let params = ["model.mass_kg=60:80:2", "model.offset_m=0.0:0.1:2"];
     let whole = dir.join("whole");
-    assert_eq!(run_sweep("t", &points, &cfg_in(&whole), &sweep_args(&params)), EXIT_OK);
+    assert_eq!(
+        run_sweep("t", &points, &cfg_in(&whole), &sweep_args(&params)),
+        EXIT_OK
+    );
     let mut shards = vec![];
     for k in 1..=2 {
         let mut args = sweep_args(&params);
@@ -863,8 +971,13 @@ fn sharded_sweeps_merge_to_the_unsharded_sweep() {
     let one = MergeArgs {
         dirs: shards[..1].to_vec(),
     };
-    assert_eq!(run_merge::<TestSummary>("t", &merged, &one), EXIT_BAD_CONFIG);
-    let e = sweep::merge::<TestSummary>(&shards[..1]).unwrap_err().to_string();
+    assert_eq!(
+        run_merge::<TestSummary>("t", &merged, &one),
+        EXIT_BAD_CONFIG
+    );
+    let e = sweep::merge::<TestSummary>(&shards[..1])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("2/2"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -882,7 +995,10 @@ fn single_run_exit_statuses_and_files() {
         assert!(dir.join(f).exists(), "{f} missing");
     }
     let csv = std::fs::read_to_string(dir.join("trajectories.csv")).unwrap();
-    assert_eq!(csv, "phase,t_s,y_m,force_n\nstance,0,1,\nstance,0.5,1.1,\nstance,1,1,\n");
+    assert_eq!(
+        csv,
+        "phase,t_s,y_m,force_n\nstance,0,1,\nstance,0.5,1.1,\nstance,1,1,\n"
+    );
     let stick = svg_census(&std::fs::read_to_string(dir.join("stick_figures.svg")).unwrap());
     assert_eq!(stick.polylines_by_color["#010203"], 3 + 1);
 
@@ -893,7 +1009,10 @@ fn single_run_exit_statuses_and_files() {
     cfg.model.mass_kg = 2000.0;
     assert_eq!(run_single(&TestApp, &cfg).0, EXIT_BAD_CONFIG);
     for f in RUN_FILES {
-        assert_eq!(std::fs::read_to_string(dir.join(f)).unwrap(), "previous run");
+        assert_eq!(
+            std::fs::read_to_string(dir.join(f)).unwrap(),
+            "previous run"
+        );
     }
     // could not solve: exit 1, only the summary, the previous files removed
     cfg.model.mass_kg = 70.0;
@@ -958,7 +1077,11 @@ fn atomic_writes_leave_the_old_file_on_failure() {
     });
     assert!(r.is_err());
     assert_eq!(std::fs::read_to_string(&path).unwrap(), "old");
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "temporary file left");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "temporary file left"
+    );
     write_json(&serde_json::json!({"a": 1}), &path).unwrap();
     assert!(std::fs::read_to_string(&path).unwrap().contains("\"a\": 1"));
     std::fs::remove_dir_all(&dir).ok();

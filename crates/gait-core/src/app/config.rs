@@ -518,9 +518,38 @@ pub fn check_pair_lengths(tree: &toml::Value, section: &str) -> Result<(), Confi
     Ok(())
 }
 
+/// The six shared-section accessors of [`AppConfig`] for a configuration
+/// struct with fields `mesh`, `solver` and `output`; invoke inside the
+/// `impl AppConfig for …` block.
+#[macro_export]
+macro_rules! shared_sections {
+    () => {
+        fn mesh(&self) -> &$crate::app::MeshConfig {
+            &self.mesh
+        }
+        fn mesh_mut(&mut self) -> &mut $crate::app::MeshConfig {
+            &mut self.mesh
+        }
+        fn solver(&self) -> &$crate::app::SolverConfig {
+            &self.solver
+        }
+        fn solver_mut(&mut self) -> &mut $crate::app::SolverConfig {
+            &mut self.solver
+        }
+        fn output(&self) -> &$crate::app::OutputConfig {
+            &self.output
+        }
+        fn output_mut(&mut self) -> &mut $crate::app::OutputConfig {
+            &mut self.output
+        }
+    };
+}
+
 /// A gait application's run configuration: the model's sections and the
 /// shared `[mesh]`, `[solver]` and `[output]`. Implement the required
-/// methods (accessors and the model's checks); the provided ones read,
+/// methods (the accessors, [`shared_sections!`](crate::shared_sections)
+/// for fields `mesh`, `solver`, `output`, and the model's checks); the
+/// provided ones read,
 /// validate, edit and print configurations. The type must reject unknown
 /// keys (`#[serde(deny_unknown_fields, default)]` on every section).
 pub trait AppConfig:
@@ -631,8 +660,7 @@ pub trait AppConfig:
     /// are unset are written as commented-out examples.
     /// [`AppConfig::from_toml_str`] accepts the output unchanged.
     fn to_annotated_toml(&self) -> String {
-        let plain =
-            toml::to_string(self).expect("a configuration is always representable in TOML");
+        let plain = toml::to_string(self).expect("a configuration is always representable in TOML");
         let mut out = format!(
             "# {} run configuration (print with --print-default-config,\n\
              # read with --config FILE.toml). Units in [brackets]; angles in degrees.\n",

@@ -237,10 +237,12 @@ pub fn trajectory_figure(
     for spec in specs {
         let mut series = Vec::with_capacity(spec.curves.len());
         for curve in &spec.curves {
-            let k = c.column(&curve.column).ok_or_else(|| PlotError::InvalidData {
-                what: format!("panel '{}'", spec.title),
-                reason: format!("no column `{}`", curve.column),
-            })?;
+            let k = c
+                .column(&curve.column)
+                .ok_or_else(|| PlotError::InvalidData {
+                    what: format!("panel '{}'", spec.title),
+                    reason: format!("no column `{}`", curve.column),
+                })?;
             let (mut x, mut y) = (Vec::new(), Vec::new());
             for p in &c.phases {
                 if !x.is_empty() {
@@ -249,7 +251,11 @@ pub fn trajectory_figure(
                 }
                 for i in 0..p.time_s.len() {
                     x.push(p.time_s[i]);
-                    y.push(p.values[k].as_ref().map_or(f64::NAN, |v| v[i] * curve.scale));
+                    y.push(
+                        p.values[k]
+                            .as_ref()
+                            .map_or(f64::NAN, |v| v[i] * curve.scale),
+                    );
                 }
             }
             series.push(Series {

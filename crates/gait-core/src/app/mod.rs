@@ -27,6 +27,7 @@ pub mod command;
 pub mod config;
 pub mod files;
 pub mod plots;
+pub mod progress;
 pub mod run;
 pub mod summary;
 pub mod sweep;
@@ -37,8 +38,7 @@ pub use config::{
     MeshConfig, OutputConfig, SolverConfig,
 };
 pub use files::{
-    OutputError, PanelSpec, PhaseTrajectory, RUN_FILES, Trajectories, write_atomically,
-    write_json,
+    OutputError, PanelSpec, PhaseTrajectory, RUN_FILES, Trajectories, write_atomically, write_json,
 };
 pub use run::{execute, main, run_merge, run_single, run_sweep};
 pub use summary::{MeshStep, RunSummary, SweepQuantity, nan_from_null};

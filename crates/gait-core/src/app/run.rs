@@ -147,9 +147,8 @@ impl<P: GaitPlugin> PointSolver for PluginPoints<'_, P> {
             },
         };
         let first = outcome(plugin.solve(cfg, warm));
-        let ok = |o: &PointOutcome<P::Warm, P::Summary>| {
-            o.summary.as_ref().is_some_and(|s| s.success())
-        };
+        let ok =
+            |o: &PointOutcome<P::Warm, P::Summary>| o.summary.as_ref().is_some_and(|s| s.success());
         if warm.is_none() || ok(&first) {
             return first;
         }

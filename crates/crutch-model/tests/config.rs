@@ -1,0 +1,122 @@
+//! The crutch model's configuration sections: key documentation, the
+//! annotated default, field-naming errors of `[model]` and `[gait]`, and
+//! `--param` paths into them.
+
+use crutch_model::config::{
+    AppConfig, ConfigError, LiftOffKind, RunConfig, StyleKind, TranscriptionKind,
+};
+use gait_core::app::config::leaf_paths;
+
+#[test]
+fn key_docs_cover_every_key_exactly() {
+    gait_core::app::config::check_key_docs::<RunConfig>(|d| {
+        let ex = d.optional_example.unwrap_or_default();
+        // the example must be accepted at that key
+        if let Ok(v) = ex.parse::<f64>() {
+            RunConfig::default().with_value(d.path, v).map(|_| ())
+        } else {
+            // a string key (the four-phase style's reference guess)
+            let (section, key) = d.path.rsplit_once('.').unwrap();
+            let text = format!("[{section}]\nstyle = \"four-phase\"\n{key} = {ex}\n");
+            RunConfig::from_toml_str(&text).map(|_| ())
+        }
+    })
+    .unwrap();
+}
+
+#[test]
+fn annotated_default_round_trips_and_documents_every_key() {
+    let c = RunConfig::default();
+    let text = c.to_annotated_toml();
+    assert_eq!(RunConfig::from_toml_str(&text).unwrap(), c);
+    // every present key is preceded by its comment
+    let lines: Vec<&str> = text.lines().collect();
+    let mut keyed = 0;
+    for (i, l) in lines.iter().enumerate() {
+        if !l.starts_with('#') && l.contains(" = ") {
+            keyed += 1;
+            assert!(
+                i > 0 && lines[i - 1].starts_with("# ["),
+                "key line without unit comment: {l}"
+            );
+        }
+    }
+    assert_eq!(keyed, leaf_paths(&c.to_toml_value()).len());
+    assert!(text.contains("# prescribed_speed_m_per_s = 0.99"));
+    // a non-default config with the optional keys set also round-trips
+    let mut c2 = c.clone();
+    c2.gait.prescribed_speed_m_per_s = Some(0.8);
+    c2.mesh.fixed_intervals = Some(30);
+    c2.gait.style = StyleKind::FourPhase;
+    c2.mesh.transcription = TranscriptionKind::Trapezoidal;
+    assert_eq!(
+        RunConfig::from_toml_str(&c2.to_annotated_toml()).unwrap(),
+        c2
+    );
+}
+
+#[test]
+fn bad_configs_name_the_field() {
+    let e = RunConfig::from_toml_str("[model]\nbody_mass_kg = -3.0\n").unwrap_err();
+    assert!(e.to_string().contains("model.body_mass_kg"), "{e}");
+    let e = RunConfig::from_toml_str("[model]\nbody_mas_kg = 70.0\n").unwrap_err();
+    assert!(e.to_string().contains("body_mas_kg"), "{e}");
+    let e = RunConfig::from_toml_str("[gait.bounds]\nl2_m = [0.5, 0.1]\n").unwrap_err();
+    assert!(e.to_string().contains("gait.bounds.l2_m"), "{e}");
+    let e = RunConfig::from_toml_str("[gait]\nstyle = \"hop\"\n").unwrap_err();
+    assert!(e.to_string().contains("hop"), "{e}");
+    let e = RunConfig::from_toml_str("[mesh]\ninitial_intervals = 1\n").unwrap_err();
+    assert!(e.to_string().contains("mesh.initial_intervals"), "{e}");
+    let e = RunConfig::from_toml_str("[gait]\nprescribed_stride_m = 9.0\n").unwrap_err();
+    assert!(e.to_string().contains("gait.prescribed_stride_m"), "{e}");
+    let e = RunConfig::from_toml_str("[gait.bounds]\nsingle_support_s = [0.0, 2.0]\n").unwrap_err();
+    assert!(e.to_string().contains("single_support_s"), "{e}");
+    let e = RunConfig::from_toml_str("[gait]\ncontact_implicit_epsilon = -1e-6\n").unwrap_err();
+    assert!(
+        e.to_string().contains("gait.contact_implicit_epsilon"),
+        "{e}"
+    );
+    let e = RunConfig::from_toml_str(
+        "[gait]\nstyle = \"four-phase\"\ncontact_implicit_epsilon = 1e-6\n",
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("two-phase"), "{e}");
+    let e = RunConfig::from_toml_str(
+        "[gait]\ndouble_support_modes = [\"shoulder-flexed\", \"bent\"]\n",
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("bent"), "{e}");
+    let e = RunConfig::from_toml_str("[gait]\nreference_guess = \"x.json\"\n").unwrap_err();
+    assert!(e.to_string().contains("gait.reference_guess"), "{e}");
+    let e = RunConfig::from_toml_str("[gait]\nlift_off = \"jump\"\n").unwrap_err();
+    assert!(e.to_string().contains("jump"), "{e}");
+    let c = RunConfig::from_toml_str("[gait]\nlift_off = \"moment-step\"\n").unwrap();
+    assert_eq!(c.gait.lift_off, LiftOffKind::MomentStep);
+    let c = RunConfig::from_toml_str("[gait]\ncontact_implicit_epsilon = 1e-6\n").unwrap();
+    assert_eq!(c.gait.contact_implicit_epsilon, Some(1e-6));
+}
+
+#[test]
+fn dotted_paths_set_numeric_keys() {
+    let c = RunConfig::default();
+    let c2 = c.with_value("model.body_mass_kg", 80.0).unwrap();
+    assert_eq!(c2.model.body_mass_kg, 80.0);
+    let c3 = c.with_value("gait.bounds.l2_m.0", 0.35).unwrap();
+    assert_eq!(c3.gait.bounds.l2_m, [0.35, 1.6]);
+    assert_eq!(c3.value_at("gait.bounds.l2_m.0"), Some(0.35));
+    let c4 = c.with_value("mesh.initial_intervals", 10.0).unwrap();
+    assert_eq!(c4.mesh.initial_intervals, 10);
+    let c5 = c.with_value("gait.prescribed_speed_m_per_s", 0.7).unwrap();
+    assert_eq!(c5.gait.prescribed_speed_m_per_s, Some(0.7));
+    assert!(matches!(
+        c.with_value("model.nope", 1.0),
+        Err(ConfigError::BadPath { .. })
+    ));
+    assert!(matches!(
+        c.with_value("gait.style", 1.0),
+        Err(ConfigError::BadPath { .. })
+    ));
+    assert!(c.with_value("mesh.initial_intervals", 10.5).is_err());
+    let e = c.with_value("model.body_mass_kg", -1.0).unwrap_err();
+    assert!(e.to_string().contains("model.body_mass_kg"), "{e}");
+}
