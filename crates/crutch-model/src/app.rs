@@ -442,7 +442,7 @@ impl GaitPlugin for CrutchApp {
         failed_summary(status, message, cfg)
     }
 
-    fn into_warm(&self, solved: GaitResult) -> ocp_core::Solution {
+    fn warm_start(&self, solved: GaitResult) -> ocp_core::Solution {
         solved.solution
     }
 
@@ -645,7 +645,11 @@ mod tests {
         assert_eq!(n(LEG_COLOR), 10 + 1);
         assert_eq!(n(CRUTCH_COLOR), 10 + 1);
         // one head per frame; contact markers in the phases they close
-        assert_eq!(stick.circles_by_fill.values().sum::<usize>() > 0, true);
+        assert_eq!(
+            stick.circles_by_fill.get("none"),
+            Some(&10),
+            "one head per frame"
+        );
         let foot = stick.polygons_by_fill[&svg_color(FOOT_CONTACT_COLOR)];
         let tip = stick.circles_by_fill[&svg_color(CRUTCH_CONTACT_COLOR)];
         assert_eq!(

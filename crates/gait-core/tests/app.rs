@@ -86,7 +86,7 @@ impl AppConfig for TestConfig {
         if !(m.mass_kg.is_finite() && m.mass_kg > 1.0 && m.mass_kg < 1e4) {
             return Err(invalid("model.mass_kg", m.mass_kg, "a mass in (1, 1e4) kg"));
         }
-        if !(m.offset_m >= 0.0) {
+        if !(m.offset_m.is_finite() && m.offset_m >= 0.0) {
             return Err(invalid(
                 "model.offset_m",
                 m.offset_m,
@@ -280,7 +280,7 @@ impl GaitPlugin for TestApp {
     fn failed_summary(&self, _cfg: &TestConfig, status: &str, _message: &str) -> TestSummary {
         summary(status, f64::NAN, f64::NAN)
     }
-    fn into_warm(&self, solved: TestSummary) -> f64 {
+    fn warm_start(&self, solved: TestSummary) -> f64 {
         solved.objective
     }
     fn solution_json(&self, solved: &TestSummary) -> Option<serde_json::Value> {

@@ -113,7 +113,7 @@ pub trait GaitPlugin: Sync {
     /// its numbers are NaN (`null` in JSON).
     fn failed_summary(&self, cfg: &Self::Config, status: &str, message: &str) -> Self::Summary;
     /// The warm start a solved run gives its sweep neighbours.
-    fn into_warm(&self, solved: Self::Solved) -> Self::Warm;
+    fn warm_start(&self, solved: Self::Solved) -> Self::Warm;
     /// `solution.json`, if the model writes one.
     fn solution_json(&self, solved: &Self::Solved) -> Option<serde_json::Value>;
     /// The solved cycle resampled (`cfg.output().resample_points_per_phase`

@@ -130,7 +130,7 @@ impl<P: GaitPlugin> PointSolver for PluginPoints<'_, P> {
                 let summary = plugin.summary(cfg, &solved);
                 PointOutcome {
                     status: summary.status().to_string(),
-                    warm: Some(plugin.into_warm(solved)),
+                    warm: Some(plugin.warm_start(solved)),
                     summary: Some(summary),
                     error: None,
                     note: None,
