@@ -396,11 +396,8 @@ pub fn trajectory_panels() -> Vec<PanelSpec> {
 
 impl GaitPlugin for CrutchApp {
     const NAME: &'static str = "crutch-model";
-    const ABOUT: &'static str = "Predictive simulation of swing-through crutch gait by optimal control.\n\n\
-        Solves the periodic gait cycle of a KAFO user on two forearm crutches (stance on the \
-        feet, crutch strike, swing on the crutches, foot strike), prints the solver's iteration \
-        log and a summary beside the published values, and writes summary.json, solution.json, \
-        trajectories.csv, stick_figures.svg and trajectories.svg to the output directory.";
+    const ABOUT: &'static str =
+        "Predictive simulation of swing-through crutch gait by optimal control";
     type Config = RunConfig;
     type Args = CrutchArgs;
     type Summary = Summary;

@@ -16,7 +16,7 @@
 use std::fmt::Debug;
 use std::path::PathBuf;
 
-use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
 use ocp_core::TranscriptionKind;
 
@@ -52,8 +52,12 @@ pub struct Cli<A: ModelArgs> {
 }
 
 fn transcription_parser() -> impl TypedValueParser<Value = TranscriptionKind> {
-    PossibleValuesParser::new(["trapezoidal", "hermite-simpson"])
-        .map(|s| TranscriptionKind::parse(&s).expect("one of the possible values"))
+    PossibleValuesParser::new([
+        PossibleValue::new("trapezoidal").help("Trapezoidal collocation (second order)"),
+        PossibleValue::new("hermite-simpson")
+            .help("Hermite–Simpson collocation with midpoints (fourth order)"),
+    ])
+    .map(|s| TranscriptionKind::parse(&s).expect("one of the possible values"))
 }
 
 /// Options of every run.

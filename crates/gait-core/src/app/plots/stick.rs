@@ -15,7 +15,7 @@ pub struct SegmentStyle {
     pub label: String,
     /// Line colour.
     pub color: RGBColor,
-    /// Line width [px].
+    /// Line width \[px\].
     pub width: u32,
 }
 
