@@ -12,11 +12,13 @@
 //! * [`config`]: `--config FILE.toml` (unknown keys rejected, every value
 //!   validated naming its dotted key, relative paths resolved against the
 //!   file's directory), `--print-default-config` with units, `--param`
-//!   paths into the tree;
+//!   paths into the tree; [`sections`]: the shared `[mesh]`, `[solver]`,
+//!   `[output]` sections;
 //! * [`sweep`]: `sweep --param PATH=START:STOP:COUNT` over grids, warm-started
 //!   chains in parallel, an incremental `sweep.jsonl` that resumes,
 //!   `--shard K/N` and `sweep merge`, `sweep.csv` with fixed columns,
-//!   `sweep.svg` with failed points marked;
+//!   `sweep.svg` with failed points marked ([`progress`]: `sweep.jsonl` and
+//!   `sweep merge`);
 //! * [`files`]: `summary.json`, `solution.json`, `trajectories.csv`,
 //!   `trajectories.svg`, `stick_figures.svg`, written atomically;
 //! * [`plots`]: the SVG figures (plotters);
@@ -29,6 +31,7 @@ pub mod files;
 pub mod plots;
 pub mod progress;
 pub mod run;
+pub mod sections;
 pub mod summary;
 pub mod sweep;
 
