@@ -499,4 +499,38 @@ mod tests {
         }
         assert_eq!(v["step_lengths_m"].as_array().unwrap().len(), 2);
     }
+
+    /// sweep.csv's summary columns are fixed: per-phase columns for the
+    /// four-phase style and the contact-implicit double supports whatever
+    /// the summary holds, so rows of two-phase, four-phase and
+    /// contact-implicit points line up.
+    #[test]
+    fn csv_columns_are_fixed_whatever_the_summary() {
+        use gait_core::app::RunSummary;
+        let cols = super::Summary::csv_columns();
+        let header = cols.join(",");
+        assert!(header.starts_with("objective,stride_length_m,cycle_time_s,speed_m_per_s,"));
+        assert!(header.contains(",t_phase1_s,t_phase2_s,t_phase3_s,t_phase4_s,"));
+        assert!(header.contains("double_support_in_phase1_s"));
+        assert!(header.contains("potential_impulse_in_phase2_n_s"));
+        assert!(header.ends_with(",checks_passed,iterations,solve_seconds"));
+        assert!(!header.contains(' '), "{header}");
+        let plain = example();
+        let mut ds = example();
+        ds.double_support_s = vec![0.0, 0.125];
+        ds.potential_impulse_n_s = vec![0.5, 2.5];
+        let mut four = example();
+        four.phase_durations_s = vec![1.0, 0.02, 0.5, 0.03];
+        for s in [&plain, &ds, &four] {
+            assert_eq!(s.csv_cells().len(), cols.len());
+        }
+        let cell = |s: &super::Summary, c: &str| {
+            s.csv_cells()[cols.iter().position(|x| x == c).unwrap()].clone()
+        };
+        assert_eq!(cell(&ds, "double_support_in_phase2_s"), "0.125");
+        assert_eq!(cell(&plain, "double_support_in_phase2_s"), "");
+        assert_eq!(cell(&four, "t_phase4_s"), "0.03");
+        assert_eq!(cell(&plain, "t_phase3_s"), "");
+        assert_eq!(cell(&plain, "phases"), "stance-on-feet;swing-on-crutches");
+    }
 }

@@ -120,3 +120,24 @@ fn dotted_paths_set_numeric_keys() {
     let e = c.with_value("model.body_mass_kg", -1.0).unwrap_err();
     assert!(e.to_string().contains("model.body_mass_kg"), "{e}");
 }
+
+/// The keys the README sweeps are sweepable, and every sweepable key of
+/// the crutch configuration can be set at its default value.
+#[test]
+fn readme_sweep_keys_are_numeric_keys() {
+    let keys = RunConfig::numeric_keys();
+    for k in [
+        "model.crutch_shortening_m",
+        "model.body_mass_kg",
+        "model.kafo_mass_kg",
+        "gait.bounds.l2_m.0",
+        "gait.prescribed_speed_m_per_s",
+    ] {
+        assert!(keys.iter().any(|x| x == k), "{k} missing from {keys:?}");
+    }
+    let base = RunConfig::default();
+    for k in keys.iter().filter(|k| base.value_at(k).is_some()) {
+        let v = base.value_at(k).unwrap();
+        assert_eq!(base.with_value(k, v).unwrap(), base, "{k}");
+    }
+}

@@ -500,6 +500,37 @@ fn dotted_paths_set_numeric_keys() {
     assert!(e.to_string().contains("model.mass_kg"), "{e}");
 }
 
+/// Every sweepable key can be set, and nothing else numeric is left out.
+#[test]
+fn numeric_keys_are_the_sweepable_paths() {
+    let keys = TestConfig::numeric_keys();
+    for k in [
+        "model.mass_kg",
+        "model.bounds.span_m.0",
+        "model.bounds.span_m.1",
+        "mesh.initial_intervals",
+        "solver.tol",
+        "output.stick_frames",
+        "model.speed_m_per_s",
+        "mesh.fixed_intervals",
+    ] {
+        assert!(keys.iter().any(|x| x == k), "{k} missing from {keys:?}");
+    }
+    for k in [
+        "mesh.transcription",
+        "output.dir",
+        "model.guess",
+        "model.bounds.span_m",
+    ] {
+        assert!(!keys.iter().any(|x| x == k), "{k} is not numeric");
+    }
+    let base = TestConfig::default();
+    for k in &keys {
+        let v = base.value_at(k).unwrap_or(2.0);
+        base.with_value(k, v).unwrap_or_else(|e| panic!("{k}: {e}"));
+    }
+}
+
 #[test]
 fn mesh_schedule() {
     let m = MeshConfig::default();

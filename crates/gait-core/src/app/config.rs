@@ -416,6 +416,39 @@ pub trait AppConfig:
         Self::from_toml_str(&text)
     }
 
+    /// The sweepable keys (`sweep --param PATH=…`): the dotted path of
+    /// every numeric value of the default configuration (an array's
+    /// elements by index, e.g. `gait.bounds.l2_m.0`), then the optional
+    /// numeric keys of the [`KeyDoc`] tables.
+    fn numeric_keys() -> Vec<String> {
+        fn walk(prefix: &str, v: &toml::Value, out: &mut Vec<String>) {
+            let join = |k: &str| {
+                if prefix.is_empty() {
+                    k.to_string()
+                } else {
+                    format!("{prefix}.{k}")
+                }
+            };
+            match v {
+                toml::Value::Table(t) => t.iter().for_each(|(k, v)| walk(&join(k), v, out)),
+                toml::Value::Array(a) => a
+                    .iter()
+                    .enumerate()
+                    .for_each(|(i, v)| walk(&join(&i.to_string()), v, out)),
+                toml::Value::Integer(_) | toml::Value::Float(_) => out.push(prefix.to_string()),
+                _ => {}
+            }
+        }
+        let mut out = Vec::new();
+        walk("", &Self::default().to_toml_value(), &mut out);
+        out.extend(
+            Self::key_docs()
+                .filter(|d| d.optional_example.is_some_and(|e| e.parse::<f64>().is_ok()))
+                .map(|d| d.path.to_string()),
+        );
+        out
+    }
+
     /// Reads the numeric value at a dotted path (see [`AppConfig::with_value`]).
     fn value_at(&self, path: &str) -> Option<f64> {
         let tree = self.to_toml_value();
