@@ -799,3 +799,31 @@ fn sharded_sweep_merges_to_the_unsharded_sweep() {
     assert_exit_2_naming(&out, "2/2", "a missing shard");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--json` prints the summary as one JSON line (the same as summary.json)
+/// and nothing else on stdout; `run` is the default solve.
+#[test]
+fn json_prints_the_summary_as_one_line() {
+    let dir = tmpdir("json");
+    let out = run(&[
+        "run",
+        "--json",
+        "--nodes",
+        "4",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        matches!(out.status.code(), Some(0) | Some(1) | Some(3)),
+        "{}",
+        text(&out.stderr)
+    );
+    let stdout = text(&out.stdout);
+    assert_eq!(stdout.lines().count(), 1, "{stdout}");
+    let line: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert_eq!(line, summary_json(&dir));
+    assert_eq!(line["nodes"], 4);
+    let out = run(&["sweep", "--param", "model.body_mass_kg=60:70:2", "--json"]);
+    assert_exit_2_naming(&out, "--json", "sweep --json");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1020,7 +1020,7 @@ fn sharded_sweeps_merge_to_the_unsharded_sweep() {
 fn single_run_exit_statuses_and_files() {
     let dir = tmpdir("single");
     let mut cfg = cfg_in(&dir);
-    let (code, s) = run_single(&TestApp, &cfg);
+    let (code, s) = run_single(&TestApp, &cfg, false);
     assert_eq!((code, s.status.as_str()), (EXIT_OK, "Success"));
     for f in RUN_FILES {
         assert!(dir.join(f).exists(), "{f} missing");
@@ -1038,7 +1038,7 @@ fn single_run_exit_statuses_and_files() {
         std::fs::write(dir.join(f), "previous run").unwrap();
     }
     cfg.model.mass_kg = 2000.0;
-    assert_eq!(run_single(&TestApp, &cfg).0, EXIT_BAD_CONFIG);
+    assert_eq!(run_single(&TestApp, &cfg, false).0, EXIT_BAD_CONFIG);
     for f in RUN_FILES {
         assert_eq!(
             std::fs::read_to_string(dir.join(f)).unwrap(),
@@ -1048,7 +1048,7 @@ fn single_run_exit_statuses_and_files() {
     // could not solve: exit 1, only the summary, the previous files removed
     cfg.model.mass_kg = 70.0;
     cfg.model.offset_m = 0.5;
-    assert_eq!(run_single(&TestApp, &cfg).0, EXIT_SOLVE_FAILED);
+    assert_eq!(run_single(&TestApp, &cfg, false).0, EXIT_SOLVE_FAILED);
     let names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -1061,12 +1061,12 @@ fn single_run_exit_statuses_and_files() {
     // did not converge: exit 1, every file written
     cfg.model.offset_m = 0.0;
     cfg.solver.max_iter = 1;
-    assert_eq!(run_single(&TestApp, &cfg).0, EXIT_SOLVE_FAILED);
+    assert_eq!(run_single(&TestApp, &cfg, false).0, EXIT_SOLVE_FAILED);
     assert!(dir.join("stick_figures.svg").exists());
     // converged, a post-check failed: exit 3
     cfg.solver.max_iter = 100;
     cfg.model.offset_m = 0.25;
-    assert_eq!(run_single(&TestApp, &cfg).0, EXIT_CHECKS_FAILED);
+    assert_eq!(run_single(&TestApp, &cfg, false).0, EXIT_CHECKS_FAILED);
     let leftovers: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

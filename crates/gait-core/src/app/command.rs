@@ -2,9 +2,9 @@
 //! model's own options ([`ModelArgs`]):
 //!
 //! ```text
-//! NAME [--config FILE.toml] [--nodes N]
+//! NAME [run] [--config FILE.toml] [--nodes N]
 //!      [--transcription trapezoidal|hermite-simpson] [model options]
-//!      [--out DIR] [--print-default-config | --print-config]
+//!      [--out DIR] [--json] [--print-default-config | --print-config]
 //! NAME sweep --param NAME=START:STOP:COUNT [--param …] [--shard K/N]
 //!            [--restart] [--verbose] [same options]
 //! NAME sweep merge SHARD_DIR… --out DIR
@@ -46,6 +46,10 @@ pub struct Cli<A: ModelArgs> {
     /// validated) as annotated TOML and exit without solving.
     #[arg(long, conflicts_with = "print_default_config")]
     pub print_config: bool,
+    /// Print the summary as one JSON line (as in summary.json) instead of
+    /// the solver log and the tables (one solve only, not with `sweep`).
+    #[arg(long, global = true)]
+    pub json: bool,
     /// Subcommand (default: one solve).
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -84,6 +88,8 @@ pub struct CommonArgs<A: ModelArgs> {
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Solve one configuration (the same as no subcommand).
+    Run,
     /// Design study: solve over a grid of config values, warm-started along
     /// the first parameter, chains in parallel; writes sweep.csv and sweep.svg.
     Sweep(SweepArgs),

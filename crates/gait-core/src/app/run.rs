@@ -33,11 +33,29 @@ pub fn check_output_dir(dir: &Path) -> Result<(), ConfigError> {
 }
 
 /// Solves one configuration and writes its outputs to `output.dir`.
-/// Returns the exit status ([`EXIT_OK`], …) and the summary.
-pub fn run_single<P: GaitPlugin>(plugin: &P, cfg: &P::Config) -> (u8, P::Summary) {
+/// Returns the exit status ([`EXIT_OK`], …) and the summary. With `json`
+/// the tables are not printed and the summary is printed as one JSON line
+/// at the end instead (errors and warnings still go to stderr).
+pub fn run_single<P: GaitPlugin>(plugin: &P, cfg: &P::Config, json: bool) -> (u8, P::Summary) {
+    let (code, summary) = solve_and_write(plugin, cfg, json);
+    if json {
+        match serde_json::to_string(&summary) {
+            Ok(line) => println!("{line}"),
+            Err(e) => eprintln!("error: cannot serialize the summary: {e}"),
+        }
+    }
+    (code, summary)
+}
+
+fn solve_and_write<P: GaitPlugin>(plugin: &P, cfg: &P::Config, json: bool) -> (u8, P::Summary) {
+    let say = |text: String| {
+        if !json {
+            print!("{text}");
+        }
+    };
     let mesh = cfg.mesh();
-    println!(
-        "{}: {}, transcription {}, meshes {:?} intervals/phase{}",
+    say(format!(
+        "{}: {}, transcription {}, meshes {:?} intervals/phase{}\n",
         P::NAME,
         plugin.describe(cfg),
         mesh.transcription.name(),
@@ -47,7 +65,7 @@ pub fn run_single<P: GaitPlugin>(plugin: &P, cfg: &P::Config) -> (u8, P::Summary
         } else {
             " (stop when J changes < objective_tolerance)"
         }
-    );
+    ));
     let dir = cfg.output().dir.clone();
     let solved = match plugin.solve(cfg, None) {
         Ok(s) => s,
@@ -70,10 +88,11 @@ pub fn run_single<P: GaitPlugin>(plugin: &P, cfg: &P::Config) -> (u8, P::Summary
         }
     };
     let summary = plugin.summary(cfg, &solved);
-    println!();
-    print!("{}", mesh_table(summary.mesh_history()));
-    println!();
-    print!("{}", plugin.report(&summary));
+    say(format!(
+        "\n{}\n{}",
+        mesh_table(summary.mesh_history()),
+        plugin.report(&summary)
+    ));
     let traj = plugin.trajectories(cfg, &solved);
     let stick = |t: &_, title: &str| plugin.stick_figures(cfg, t, title);
     let figures = RunFigures {
@@ -91,9 +110,13 @@ pub fn run_single<P: GaitPlugin>(plugin: &P, cfg: &P::Config) -> (u8, P::Summary
     };
     match written {
         Ok(files) => {
-            println!("\nwrote {} files to {}:", files.len(), dir.display());
+            say(format!(
+                "\nwrote {} files to {}:\n",
+                files.len(),
+                dir.display()
+            ));
             for f in files {
-                println!("  {}", f.display());
+                say(format!("  {}\n", f.display()));
             }
         }
         Err(e) => eprintln!("error: {e}"),
@@ -391,7 +414,7 @@ pub fn execute<P: GaitPlugin>(plugin: &P, cli: Cli<P::Args>) -> ExitCode {
         print!("{}", P::Config::default().to_annotated_toml());
         return ExitCode::from(EXIT_OK);
     }
-    let cfg = match cli.common.resolve() {
+    let mut cfg = match cli.common.resolve() {
         Ok(c) => c,
         Err(e) => {
             eprintln!("error: {e}");
@@ -402,13 +425,21 @@ pub fn execute<P: GaitPlugin>(plugin: &P, cli: Cli<P::Args>) -> ExitCode {
         print!("{}", cfg.to_annotated_toml());
         return ExitCode::from(EXIT_OK);
     }
+    if cli.json {
+        if matches!(cli.command, Some(Command::Sweep(_))) {
+            eprintln!("error: --json is for one solve; a sweep writes sweep.json");
+            return ExitCode::from(EXIT_BAD_CONFIG);
+        }
+        // the iteration log would not be one JSON line
+        cfg.solver_mut().print_level = 0;
+    }
     let dir = cfg.output().dir.clone();
     if let Err(e) = check_output_dir(&dir) {
         eprintln!("error: {e}");
         return ExitCode::from(EXIT_BAD_CONFIG);
     }
     let code = match &cli.command {
-        None => run_single(plugin, &cfg).0,
+        None | Some(Command::Run) => run_single(plugin, &cfg, cli.json).0,
         Some(Command::Sweep(args)) => match &args.action {
             Some(SweepAction::Merge(m)) => run_merge::<P::Summary>(P::NAME, &dir, m),
             None => run_sweep(P::NAME, &PluginPoints(plugin), &cfg, args),
