@@ -1,12 +1,13 @@
-//! SVG figures of a gait cycle, drawn with `plotters` (SVG backend) from
-//! plain data, independent of the model's internals:
+//! SVG figures of a gait cycle and of sweeps, drawn with `plotters` (SVG
+//! backend) from plain data, independent of any model:
 //!
-//! - [`plot_stick_figures`]: the cycle as stick figures at their true x
-//!   positions (trunk, legs and arms + crutches in distinct colours, ground
-//!   line, foot and crutch contact markers), like a gait-lab figure;
+//! - [`plot_stick_figures`] (module [`stick`]): the cycle as stick figures
+//!   at their true x positions (the model's segments in their styles, ground
+//!   line, contact markers), like a gait-lab figure;
 //! - [`plot_panels`]: stacked panels of series against a common abscissa with
-//!   vertical markers (phase boundaries), used for `trajectories.svg`
-//!   (q, q̇, τ, contact forces against time) and `sweep.svg`.
+//!   vertical markers (phase boundaries), used for `trajectories.svg` and
+//!   `sweep.svg`;
+//! - [`svg_census`]: counts of the elements of such a file, for tests.
 //!
 //! Coordinates are the model's: x forward, y up, metres; the floor is y = 0.
 
@@ -17,21 +18,17 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
+pub mod stick;
+pub use stick::{
+    ContactShape, ContactStyle, SegmentStyle, StickFigureData, StickFrame, StickStyle,
+    plot_stick_figures,
+};
+
 /// A point in the sagittal plane, `[x, y]` in metres (x forward, y up).
 pub type Point = [f64; 2];
 
-/// Colour of the trunk (head–trunk segment) in the stick figures.
-pub const TRUNK_COLOR: RGBColor = RGBColor(0x1F, 0x3A, 0x93);
-/// Colour of the legs (+ KAFOs) in the stick figures.
-pub const LEG_COLOR: RGBColor = RGBColor(0xC0, 0x39, 0x2B);
-/// Colour of the arms + crutches in the stick figures.
-pub const CRUTCH_COLOR: RGBColor = RGBColor(0x1E, 0x8E, 0x3E);
 /// Colour of the ground line.
 pub const GROUND_COLOR: RGBColor = RGBColor(0x55, 0x55, 0x55);
-/// Colour of the foot-contact markers (filled triangles under the feet).
-pub const FOOT_CONTACT_COLOR: RGBColor = RGBColor(0xE6, 0x7E, 0x22);
-/// Colour of the crutch-contact markers (filled circles at the tips).
-pub const CRUTCH_CONTACT_COLOR: RGBColor = RGBColor(0x8E, 0x44, 0xAD);
 /// Colour of the phase-boundary marker lines in [`plot_panels`].
 pub const MARKER_COLOR: RGBColor = RGBColor(0x80, 0x80, 0x80);
 
@@ -66,57 +63,19 @@ pub enum PlotError {
     },
 }
 
-fn draw_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
+pub(super) fn draw_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
     move |e| PlotError::Draw {
         path: path.to_path_buf(),
         message: e.to_string(),
     }
 }
 
-/// One stick-figure frame: the model's key points at one instant.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct StickFrame {
-    /// Time of the frame in the cycle \[s\].
-    pub time_s: f64,
-    /// Shoulder (glenohumeral joint) \[m\].
-    pub shoulder: Point,
-    /// Hip (greater trochanter) \[m\].
-    pub hip: Point,
-    /// Foot contact point (both feet) \[m\].
-    pub foot: Point,
-    /// Crutch tip (both crutches) \[m\].
-    pub crutch_tip: Point,
-    /// Top of the trunk/head, drawn as an extension of the trunk with a head
-    /// circle, if given \[m\].
-    pub head: Option<Point>,
-    /// True if the feet are on the ground at this instant (draws a marker).
-    pub foot_contact: bool,
-    /// True if the crutch tips are on the ground at this instant (draws a marker).
-    pub crutch_contact: bool,
-}
-
-/// Input of [`plot_stick_figures`].
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct StickFigureData {
-    /// Figure caption.
-    pub title: String,
-    /// The frames, in time order.
-    pub frames: Vec<StickFrame>,
-}
-
-fn finite(p: &Point) -> bool {
-    p[0].is_finite() && p[1].is_finite()
-}
-
-/// Radius of the head circle of the stick figures \[m\].
-pub const HEAD_RADIUS_M: f64 = 0.1;
-
 /// Width of the legend column right of every chart [px].
-const LEGEND_W: u32 = 175;
+pub(super) const LEGEND_W: u32 = 175;
 
 /// A legend entry's glyph.
 #[derive(Clone, Copy)]
-enum Glyph {
+pub(super) enum Glyph {
     Line(RGBColor, u32),
     Triangle(RGBColor),
     Dot(RGBColor),
@@ -124,7 +83,7 @@ enum Glyph {
 
 /// Draws a legend (glyph + label per entry) at the top of `area`, outside
 /// the chart, so it never hides data.
-fn draw_legend(
+pub(super) fn draw_legend(
     area: &DrawingArea<SVGBackend<'_>, Shift>,
     entries: &[(String, Glyph)],
     top: i32,
@@ -154,198 +113,6 @@ fn draw_legend(
         ))
         .map_err(&err)?;
     }
-    Ok(())
-}
-
-/// Draws the gait cycle as stick figures at their true x positions and
-/// writes an SVG file to `path`.
-///
-/// Each frame draws three segments — trunk (hip → shoulder → neck, with a
-/// head circle of radius [`HEAD_RADIUS_M`] centred at `head` if given), legs
-/// (hip → foot) and arms + crutches (shoulder → crutch tip) — in
-/// [`TRUNK_COLOR`], [`LEG_COLOR`] and [`CRUTCH_COLOR`]; the floor is a line
-/// at y = 0; frames whose feet (crutch tips) are on the ground get a
-/// triangle (circle) marker at the contact point. Both axes use the same
-/// scale (metres), so the figure is geometrically true; frame times are
-/// written under the floor where they do not overlap. Frames are drawn with
-/// increasing opacity in time so overlapping figures stay readable. The
-/// legend sits in a column right of the figure.
-pub fn plot_stick_figures(data: &StickFigureData, path: &Path) -> Result<(), PlotError> {
-    if data.frames.is_empty() {
-        return Err(PlotError::InvalidData {
-            what: "stick figures".into(),
-            reason: "no frames".into(),
-        });
-    }
-    for (i, f) in data.frames.iter().enumerate() {
-        let pts = [f.shoulder, f.hip, f.foot, f.crutch_tip];
-        if !pts.iter().all(finite) || f.head.is_some_and(|h| !finite(&h)) || !f.time_s.is_finite() {
-            return Err(PlotError::InvalidData {
-                what: "stick figures".into(),
-                reason: format!("frame {i} has a non-finite coordinate or time"),
-            });
-        }
-    }
-    let r = HEAD_RADIUS_M;
-    let (mut x0, mut x1, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for f in &data.frames {
-        for p in [f.shoulder, f.hip, f.foot, f.crutch_tip] {
-            x0 = x0.min(p[0]);
-            x1 = x1.max(p[0]);
-            y1 = y1.max(p[1]);
-        }
-        if let Some(h) = f.head {
-            x0 = x0.min(h[0] - r);
-            x1 = x1.max(h[0] + r);
-            y1 = y1.max(h[1] + r);
-        }
-    }
-    let pad = 0.1;
-    let (x0, x1) = (x0 - pad, x1 + pad);
-    let (y0, y1) = (-0.3, y1.max(0.5) + 0.05);
-    // Equal scale: plotting area height 460 px.
-    let plot_h = 460.0;
-    let scale = plot_h / (y1 - y0);
-    let plot_w = ((x1 - x0) * scale).clamp(420.0, 4000.0);
-    let width = (plot_w + 70.0) as u32 + LEGEND_W;
-    let height = (plot_h + 100.0) as u32;
-
-    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
-    let err = draw_err(path);
-    root.fill(&WHITE).map_err(&err)?;
-    let root = root.titled(&data.title, ("sans-serif", 15)).map_err(&err)?;
-    let (plot_area, legend_area) = root.split_horizontally(width - LEGEND_W);
-    // keep the scale equal: widen x if the clamp made the area wider
-    let x1 = x0 + (plot_w / scale).max(x1 - x0);
-    let mut chart = ChartBuilder::on(&plot_area)
-        .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(45)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(&err)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc("x [m]")
-        .y_desc("y [m]")
-        .draw()
-        .map_err(&err)?;
-
-    chart
-        .draw_series(LineSeries::new(
-            [(x0, 0.0), (x1, 0.0)],
-            GROUND_COLOR.stroke_width(2),
-        ))
-        .map_err(&err)?;
-    let n = data.frames.len();
-    let alpha = |i: usize| {
-        if n == 1 {
-            1.0
-        } else {
-            0.3 + 0.7 * i as f64 / (n - 1) as f64
-        }
-    };
-    let seg = |a: Point, b: Point| [(a[0], a[1]), (b[0], b[1])];
-    chart
-        .draw_series(data.frames.iter().enumerate().map(|(i, f)| {
-            let top = match f.head {
-                Some(h) => {
-                    let (dx, dy) = (h[0] - f.shoulder[0], h[1] - f.shoulder[1]);
-                    let d = (dx * dx + dy * dy).sqrt();
-                    if d > r {
-                        [h[0] - r * dx / d, h[1] - r * dy / d]
-                    } else {
-                        f.shoulder
-                    }
-                }
-                None => f.shoulder,
-            };
-            PathElement::new(
-                vec![
-                    (f.hip[0], f.hip[1]),
-                    (f.shoulder[0], f.shoulder[1]),
-                    (top[0], top[1]),
-                ],
-                TRUNK_COLOR.mix(alpha(i)).stroke_width(3),
-            )
-        }))
-        .map_err(&err)?;
-    chart
-        .draw_series(data.frames.iter().enumerate().filter_map(|(i, f)| {
-            f.head.map(|h| {
-                Circle::new(
-                    (h[0], h[1]),
-                    (r * scale).round() as i32,
-                    TRUNK_COLOR.mix(alpha(i)).stroke_width(2),
-                )
-            })
-        }))
-        .map_err(&err)?;
-    chart
-        .draw_series(data.frames.iter().enumerate().map(|(i, f)| {
-            PathElement::new(seg(f.hip, f.foot), LEG_COLOR.mix(alpha(i)).stroke_width(3))
-        }))
-        .map_err(&err)?;
-    chart
-        .draw_series(data.frames.iter().enumerate().map(|(i, f)| {
-            PathElement::new(
-                seg(f.shoulder, f.crutch_tip),
-                CRUTCH_COLOR.mix(alpha(i)).stroke_width(2),
-            )
-        }))
-        .map_err(&err)?;
-    chart
-        .draw_series(
-            data.frames.iter().filter(|f| f.foot_contact).map(|f| {
-                TriangleMarker::new((f.foot[0], f.foot[1]), 6, FOOT_CONTACT_COLOR.filled())
-            }),
-        )
-        .map_err(&err)?;
-    chart
-        .draw_series(data.frames.iter().filter(|f| f.crutch_contact).map(|f| {
-            Circle::new(
-                (f.crutch_tip[0], f.crutch_tip[1]),
-                5,
-                CRUTCH_CONTACT_COLOR.filled(),
-            )
-        }))
-        .map_err(&err)?;
-    // Frame times under the floor at the hip's x, on two rows, skipping
-    // labels that would overlap.
-    let label_w = 42.0 / scale;
-    let mut row_end = [f64::NEG_INFINITY; 2];
-    let mut labels = Vec::new();
-    for f in &data.frames {
-        let x = f.hip[0];
-        if let Some(row) = (0..2).find(|&k| x - 0.5 * label_w > row_end[k]) {
-            row_end[row] = x + 0.5 * label_w;
-            labels.push(Text::new(
-                format!("{:.2} s", f.time_s),
-                (x, -0.08 - 0.1 * row as f64),
-                ("sans-serif", 11)
-                    .into_font()
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Center, VPos::Center)),
-            ));
-        }
-    }
-    chart.draw_series(labels).map_err(&err)?;
-    let entries = [
-        ("ground".to_string(), Glyph::Line(GROUND_COLOR, 2)),
-        ("trunk + head".to_string(), Glyph::Line(TRUNK_COLOR, 3)),
-        ("legs + KAFOs".to_string(), Glyph::Line(LEG_COLOR, 3)),
-        ("arms + crutches".to_string(), Glyph::Line(CRUTCH_COLOR, 2)),
-        (
-            "foot contact".to_string(),
-            Glyph::Triangle(FOOT_CONTACT_COLOR),
-        ),
-        (
-            "crutch contact".to_string(),
-            Glyph::Dot(CRUTCH_CONTACT_COLOR),
-        ),
-    ];
-    draw_legend(&legend_area, &entries, 30, path)?;
-    root.present().map_err(&err)?;
     Ok(())
 }
 
@@ -641,76 +408,6 @@ pub fn svg_color(c: RGBColor) -> String {
 mod tests {
     use super::*;
 
-    fn frames(n: usize) -> StickFigureData {
-        let frames = (0..n)
-            .map(|i| {
-                let x = 0.4 * i as f64;
-                StickFrame {
-                    time_s: 0.2 * i as f64,
-                    shoulder: [x, 1.43],
-                    hip: [x, 0.93],
-                    foot: [x + 0.1, 0.0],
-                    crutch_tip: [x + 0.3, if i % 2 == 0 { 0.0 } else { 0.05 }],
-                    head: Some([x, 1.7]),
-                    foot_contact: i < 3,
-                    crutch_contact: i % 2 == 0,
-                }
-            })
-            .collect();
-        StickFigureData {
-            title: "test cycle".into(),
-            frames,
-        }
-    }
-
-    #[test]
-    fn stick_figures_have_every_segment_and_marker() {
-        let dir = std::env::temp_dir().join(format!("crutch_plots_{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("stick.svg");
-        let data = frames(7);
-        plot_stick_figures(&data, &path).unwrap();
-        let c = svg_census(&std::fs::read_to_string(&path).unwrap());
-        let n = |col| {
-            c.polylines_by_color
-                .get(&svg_color(col))
-                .copied()
-                .unwrap_or(0)
-        };
-        // one per frame plus the legend sample
-        assert_eq!(n(TRUNK_COLOR), 8);
-        assert_eq!(n(LEG_COLOR), 8);
-        assert_eq!(n(CRUTCH_COLOR), 8);
-        assert_eq!(n(GROUND_COLOR), 2);
-        let crutch_marks = c.circles_by_fill[&svg_color(CRUTCH_CONTACT_COLOR)];
-        assert_eq!(crutch_marks, 4 + 1);
-        let foot_marks = c.polygons_by_fill[&svg_color(FOOT_CONTACT_COLOR)];
-        assert_eq!(foot_marks, 3 + 1);
-        for label in [
-            "trunk + head",
-            "legs + KAFOs",
-            "arms + crutches",
-            "x [m]",
-            "0.60 s",
-        ] {
-            assert!(c.texts.iter().any(|t| t == label), "missing text {label}");
-        }
-        std::fs::remove_dir_all(&dir).ok();
-    }
-
-    #[test]
-    fn stick_figures_reject_empty_and_nan() {
-        let path = std::env::temp_dir().join("never_written.svg");
-        assert!(matches!(
-            plot_stick_figures(&StickFigureData::default(), &path),
-            Err(PlotError::InvalidData { .. })
-        ));
-        let mut d = frames(2);
-        d.frames[1].hip[0] = f64::NAN;
-        let e = plot_stick_figures(&d, &path).unwrap_err();
-        assert!(e.to_string().contains("frame 1"), "{e}");
-    }
-
     #[test]
     fn panels_have_all_series_and_markers() {
         let t: Vec<f64> = (0..50).map(|i| i as f64 * 0.04).collect();
@@ -747,7 +444,8 @@ mod tests {
             }],
             show_points: false,
         };
-        let path = std::env::temp_dir().join(format!("crutch_panels_{}.svg", std::process::id()));
+        let path =
+            std::env::temp_dir().join(format!("gait_core_panels_{}.svg", std::process::id()));
         plot_panels(&fig, &path).unwrap();
         let c = svg_census(&std::fs::read_to_string(&path).unwrap());
         std::fs::remove_file(&path).ok();
