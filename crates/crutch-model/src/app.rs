@@ -142,8 +142,39 @@ pub fn summary_from(res: &GaitResult, cfg: &RunConfig) -> Summary {
         potential_impulse_n_s: m.potential_impulse_n_s.clone(),
         mesh_history: res.mesh_history.clone(),
         checks: serde_json::to_value(&res.checks).unwrap_or(serde_json::Value::Null),
+        diagnosis: None,
         ..failed_summary("", "", cfg)
     }
+}
+
+/// The infeasibility diagnosis of a configuration: the elastic problem of
+/// its style ([`ocp_core::Problem::diagnose`]) on the first mesh of the
+/// schedule, from the style's initial guess.
+pub fn diagnose_config(cfg: &RunConfig) -> Result<ocp_core::Diagnosis, GaitError> {
+    let model = std::sync::Arc::new(crate::CrutchModel::new(&cfg.model)?);
+    let mut opts = crate::gait::style_options_from(cfg);
+    let settings = crate::gait::SolveSettings::from_config(cfg);
+    if let Some(&n) = settings.schedule.first() {
+        opts.intervals = n;
+    }
+    let gp = crate::styles::style_for(cfg.gait.style).build(model, &opts)?;
+    let options = ocp_core::DiagnosisOptions {
+        // the equations of motion, the closed-chain kinematics and the
+        // duration copies are identities of the model, not requirements
+        keep: vec!["'eom'".into(), "'kinematics'".into(), "copy'".into()],
+        drop_bounds: vec!["(copy)".into()],
+        nlp: nlp_ipm::Options {
+            print_level: 0,
+            ..settings.nlp.clone()
+        },
+        ..Default::default()
+    };
+    Ok(gp.problem.diagnose(
+        &gp.problem.meshes(),
+        settings.transcription,
+        &ocp_core::Guess::Given(gp.guess.clone()),
+        &options,
+    )?)
 }
 
 /// The summary of a run that could not solve at all (`status` names why);
@@ -177,6 +208,7 @@ pub fn failed_summary(status: &str, message: &str, cfg: &RunConfig) -> Summary {
         potential_impulse_n_s: vec![],
         mesh_history: vec![],
         checks: serde_json::json!({ "error": message }),
+        diagnosis: None,
     }
 }
 
@@ -441,6 +473,17 @@ impl GaitPlugin for CrutchApp {
 
     fn warm_start(&self, solved: GaitResult) -> ocp_core::Solution {
         solved.solution
+    }
+
+    /// The elastic problem of the configured style on the first mesh of the
+    /// schedule, from the style's initial guess (spec §5.7).
+    fn diagnose(&self, cfg: &RunConfig) -> Option<Result<ocp_core::Diagnosis, String>> {
+        Some(diagnose_config(cfg).map_err(|e| e.to_string()))
+    }
+
+    fn with_diagnosis(&self, mut summary: Summary, d: &gait_core::app::DiagnosisReport) -> Summary {
+        summary.diagnosis = Some(d.clone());
+        summary
     }
 
     fn solution_json(&self, solved: &GaitResult) -> Option<serde_json::Value> {

@@ -100,6 +100,9 @@ pub struct Summary {
     pub mesh_history: Vec<MeshStep>,
     /// Post-check results (spec §5.8) as produced by the checks module.
     pub checks: serde_json::Value,
+    /// The infeasibility diagnosis, when it ran (`solver.diagnose`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diagnosis: Option<gait_core::app::DiagnosisReport>,
 }
 
 fn fmt_num(v: f64, digits: usize) -> String {
@@ -414,6 +417,7 @@ pub(crate) mod tests_support {
             potential_impulse_n_s: vec![],
             mesh_history: vec![],
             checks: serde_json::json!({"passed": true}),
+            diagnosis: None,
         }
     }
 }

@@ -827,3 +827,62 @@ fn json_prints_the_summary_as_one_line() {
     assert_exit_2_naming(&out, "--json", "sweep --json");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A failed solve runs the infeasibility diagnosis (solver.diagnose =
+/// "on-failure"): at a prescribed 0.99 m/s the solve ends without a
+/// solution, the elastic problem converges and names the groups that must
+/// give, on the screen, in summary.json and in diagnosis.json; a later run
+/// that needs no diagnosis removes the stale file.
+#[test]
+fn a_failed_solve_is_diagnosed() {
+    let dir = tmpdir("diagnose");
+    let cfg = dir.join("fast.toml");
+    std::fs::write(
+        &cfg,
+        "[gait]\nprescribed_speed_m_per_s = 0.99\n[solver]\nprint_level = 0\n",
+    )
+    .unwrap();
+    let out_dir = dir.join("out");
+    let o = run(&[
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success(), "{}", text(&o.stdout));
+    let stdout = text(&o.stdout);
+    assert!(
+        stdout.contains("diagnosis (Success): these constraint groups cannot all hold"),
+        "{stdout}"
+    );
+    let d: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("diagnosis.json")).unwrap())
+            .unwrap();
+    assert_eq!(d["status"], "Success");
+    assert_eq!(d["feasible"], false);
+    let groups = d["groups"].as_array().unwrap();
+    assert!(!groups.is_empty());
+    assert!(groups[0]["l1_scaled"].as_f64().unwrap() > 1e-4);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["diagnosis"], d);
+    // a feasible prescription needs no diagnosis: the stale file goes
+    std::fs::write(
+        &cfg,
+        "[gait]\nprescribed_speed_m_per_s = 0.5\n[solver]\nprint_level = 0\n[mesh]\nmax_intervals = 20\n",
+    )
+    .unwrap();
+    let o = run(&[
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(!out_dir.join("diagnosis.json").exists());
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert!(s.get("diagnosis").is_none());
+}

@@ -39,6 +39,18 @@ pub struct DiagnosisOptions {
     pub objective_weight: f64,
     /// Relax the variable bounds too (not only the constraint rows).
     pub relax_bounds: bool,
+    /// Relax the collocation defects and implicit-dynamics residuals too
+    /// (off: the dynamics hold exactly, and the answer is in terms of the
+    /// constraints a user can change).
+    pub relax_dynamics: bool,
+    /// Groups kept as hard constraints: a group is kept when its name
+    /// contains one of these (e.g. a model identity such as an equation of
+    /// motion written as a path constraint).
+    pub keep: Vec<String>,
+    /// Bound groups dropped (no bound at all in the elastic problem): a group
+    /// whose name contains one of these, e.g. a copy of another variable
+    /// whose bounds would otherwise be paid twice.
+    pub drop_bounds: Vec<String>,
     /// Group violations (scaled ℓ₁) below this are reported as satisfied.
     pub report_threshold: f64,
     /// Options of the interior-point solve of the elastic problem.
@@ -50,6 +62,9 @@ impl Default for DiagnosisOptions {
         Self {
             objective_weight: 0.0,
             relax_bounds: true,
+            relax_dynamics: false,
+            keep: vec![],
+            drop_bounds: vec![],
             report_threshold: 1e-6,
             nlp: nlp_ipm::Options {
                 print_level: 0,
@@ -80,7 +95,7 @@ pub struct GroupViolation {
     pub group: String,
     /// What the group is.
     pub kind: GroupKind,
-    /// Sum of the violations in scaled units (the quantity minimised).
+    /// Sum of the rows' violations |p − n| in scaled units.
     pub l1_scaled: f64,
     /// Share of the total scaled violation, in [0, 1].
     pub share: f64,
@@ -102,7 +117,7 @@ pub struct Diagnosis {
     pub status: nlp_ipm::Status,
     /// Iterations of the elastic solve.
     pub iterations: usize,
-    /// Total scaled ℓ₁ violation Σ(p + n).
+    /// Total scaled ℓ₁ violation Σ|p − n| (at the optimum, Σ(p + n)).
     pub total_violation: f64,
     /// Violated groups, largest first (groups below the threshold omitted).
     pub groups: Vec<GroupViolation>,
@@ -125,10 +140,17 @@ impl Diagnosis {
                 self.status
             );
         }
-        let mut s = format!(
-            "diagnosis ({:?}): these constraint groups cannot all hold (total scaled violation {:.3e}):\n",
-            self.status, self.total_violation
-        );
+        let mut s = if self.status.is_success() {
+            format!(
+                "diagnosis ({:?}): these constraint groups cannot all hold (total scaled violation {:.3e}):\n",
+                self.status, self.total_violation
+            )
+        } else {
+            format!(
+                "diagnosis ({:?}): the elastic problem did not converge; the violations of its last iterate (total {:.3e}) are not a least set:\n",
+                self.status, self.total_violation
+            )
+        };
         for g in &self.groups {
             s.push_str(&format!(
                 "  {:5.1} %  {}: largest {:+.4e} at {} ({} rows)\n",
@@ -318,9 +340,12 @@ struct Groups {
     names: Vec<(String, GroupKind)>,
     relaxed: Vec<Relaxed>,
     bound_rows: Vec<(usize, f64, f64)>,
+    /// Variables whose bounds are dropped.
+    dropped: Vec<usize>,
 }
 
-fn build_groups(problem: &Problem, nlp: &OcpNlp, relax_bounds: bool) -> Groups {
+fn build_groups(problem: &Problem, nlp: &OcpNlp, opts: &DiagnosisOptions) -> Groups {
+    let kept = |name: &str| opts.keep.iter().any(|k| name.contains(k.as_str()));
     let lay = nlp.layout();
     let mut names: Vec<(String, GroupKind)> = Vec::new();
     let group = |name: String, kind: GroupKind, names: &mut Vec<(String, GroupKind)>| {
@@ -354,33 +379,41 @@ fn build_groups(problem: &Problem, nlp: &OcpNlp, relax_bounds: bool) -> Groups {
             .collect();
         let n_path: usize = path_g.iter().map(|&(_, n)| n).sum();
         let n_res = pl.rows_per_point - n_path;
+        let relax_dyn = opts.relax_dynamics && !kept(&names[dyn_g].0);
         for &r0 in &pl.point_rows {
-            for j in r0..r0 + n_res {
-                relaxed.push(Relaxed {
-                    row: Some(j),
-                    var: 0,
-                    group: dyn_g,
-                });
-            }
-            let mut j = r0 + n_res;
-            for &(g, n) in &path_g {
-                for _ in 0..n {
+            if relax_dyn {
+                for j in r0..r0 + n_res {
                     relaxed.push(Relaxed {
                         row: Some(j),
                         var: 0,
-                        group: g,
+                        group: dyn_g,
                     });
+                }
+            }
+            let mut j = r0 + n_res;
+            for &(g, n) in &path_g {
+                let relax = !kept(&names[g].0);
+                for _ in 0..n {
+                    if relax {
+                        relaxed.push(Relaxed {
+                            row: Some(j),
+                            var: 0,
+                            group: g,
+                        });
+                    }
                     j += 1;
                 }
             }
         }
-        for &r in &pl.defect_rows {
-            for j in r..r + pl.nx {
-                relaxed.push(Relaxed {
-                    row: Some(j),
-                    var: 0,
-                    group: dyn_g,
-                });
+        if relax_dyn {
+            for &r in &pl.defect_rows {
+                for j in r..r + pl.nx {
+                    relaxed.push(Relaxed {
+                        row: Some(j),
+                        var: 0,
+                        group: dyn_g,
+                    });
+                }
             }
         }
     }
@@ -390,6 +423,9 @@ fn build_groups(problem: &Problem, nlp: &OcpNlp, relax_bounds: bool) -> Groups {
             GroupKind::Event,
             &mut names,
         );
+        if kept(&names[g].0) {
+            continue;
+        }
         for j in r..r + c {
             relaxed.push(Relaxed {
                 row: Some(j),
@@ -399,11 +435,16 @@ fn build_groups(problem: &Problem, nlp: &OcpNlp, relax_bounds: bool) -> Groups {
         }
     }
     let mut bound_rows = Vec::new();
-    if relax_bounds {
+    let mut dropped = Vec::new();
+    if opts.relax_bounds {
         let (mut xl, mut xu) = (vec![0.0; lay.num_variables], vec![0.0; lay.num_variables]);
         nlp_ipm::NlpProblem::variable_bounds(nlp, &mut xl, &mut xu);
         let mut bound = |var: usize, name: String, names: &mut Vec<(String, GroupKind)>| {
-            if xl[var].is_finite() || xu[var].is_finite() {
+            if opts.drop_bounds.iter().any(|k| name.contains(k.as_str())) {
+                dropped.push(var);
+                return;
+            }
+            if (xl[var].is_finite() || xu[var].is_finite()) && !kept(&name) {
                 let g = group(name, GroupKind::Bounds, names);
                 bound_rows.push((var, xl[var], xu[var]));
                 relaxed.push(Relaxed {
@@ -469,6 +510,7 @@ fn build_groups(problem: &Problem, nlp: &OcpNlp, relax_bounds: bool) -> Groups {
         names,
         relaxed,
         bound_rows,
+        dropped,
     }
 }
 
@@ -487,10 +529,11 @@ impl Problem {
         let base = self.transcribe(meshes, transcription, guess)?;
         let n0 = base.layout().num_variables;
         let m0 = base.layout().num_constraints;
-        let groups = build_groups(self, &base, options.relax_bounds);
+        let groups = build_groups(self, &base, options);
         let (mut x_lower, mut x_upper) = (vec![0.0; n0], vec![0.0; n0]);
         nlp_ipm::NlpProblem::variable_bounds(&base, &mut x_lower, &mut x_upper);
-        for &(var, _, _) in &groups.bound_rows {
+        let unbounded = groups.bound_rows.iter().map(|b| b.0);
+        for var in unbounded.chain(groups.dropped.iter().copied()) {
             x_lower[var] = f64::NEG_INFINITY;
             x_upper[var] = f64::INFINITY;
         }
@@ -515,8 +558,10 @@ impl Problem {
         let mut total = 0.0;
         let mut b = 0;
         for (s, r) in elastic.relaxed.iter().enumerate() {
+            // the row's violation p − n (p and n are both > 0 only by the
+            // interior point's margin)
             let v = res.x[n0 + s] - res.x[n0 + k + s];
-            let a = res.x[n0 + s] + res.x[n0 + k + s];
+            let a = v.abs();
             total += a;
             let phys = match r.row {
                 Some(j) => v / row_scale[j],

@@ -109,8 +109,8 @@ fn a_feasible_problem_needs_no_violation() {
     assert!(d.total_violation < 1e-5, "{}", d.total_violation);
 }
 
-/// Without relaxed bounds (duration, end states and |u| ≤ 2 hold), the
-/// only repair left is in the dynamics: jumps totalling the 0.5 m the move
+/// Without relaxed bounds (duration, end states and |u| ≤ 2 hold) but with
+/// relaxed dynamics, the only repair left is in the dynamics: jumps totalling the 0.5 m the move
 /// falls short by (the farthest rest-to-rest move in 1 s with |u| ≤ 2 is
 /// a T²/4 = 0.5 m); no bound group may be reported.
 #[test]
@@ -118,6 +118,7 @@ fn groups_follow_the_options() {
     let pb = rest_to_rest(1.0);
     let opts = DiagnosisOptions {
         relax_bounds: false,
+        relax_dynamics: true,
         ..Default::default()
     };
     let d = pb

@@ -83,6 +83,11 @@ pub struct CommonArgs<A: ModelArgs> {
     /// Output directory [default: results].
     #[arg(long, value_name = "DIR", global = true)]
     pub out: Option<PathBuf>,
+    /// Also solve the elastic problem and report which constraint groups
+    /// must be violated, and by how much (solver.diagnose = "always";
+    /// by default it runs when a solve fails).
+    #[arg(long)]
+    pub diagnose: bool,
 }
 
 /// Subcommands.
@@ -162,6 +167,9 @@ impl<A: ModelArgs> CommonArgs<A> {
         }
         if let Some(t) = self.transcription {
             c.mesh_mut().transcription = t;
+        }
+        if self.diagnose {
+            c.solver_mut().diagnose = super::sections::DiagnoseWhen::Always;
         }
         self.model.apply(&mut c);
         if let Some(o) = &self.out {

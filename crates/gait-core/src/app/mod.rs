@@ -43,7 +43,8 @@ pub use config::{
 pub use files::{
     OutputError, PanelSpec, PhaseTrajectory, RUN_FILES, Trajectories, write_atomically, write_json,
 };
-pub use run::{execute, main, run_merge, run_single, run_sweep};
+pub use run::{DIAGNOSIS_FILE, execute, main, run_merge, run_single, run_sweep};
+pub use sections::DiagnoseWhen;
 pub use summary::{MeshStep, RunSummary, SweepQuantity, nan_from_null};
 pub use sweep::{MAX_SWEEP_POINTS, ParamRange, Shard};
 
@@ -136,5 +137,46 @@ pub trait GaitPlugin: Sync {
     /// The warning printed when a post-check failed.
     fn checks_failed_warning(&self) -> String {
         "a post-check failed; see \"checks\" in summary.json".into()
+    }
+    /// The infeasibility diagnosis of the configured problem (its elastic
+    /// problem on the first mesh, [`ocp_core::Problem::diagnose`]), run
+    /// when a solve fails or `solver.diagnose = "always"` (`--diagnose`).
+    /// `None`: the model offers none.
+    fn diagnose(&self, _cfg: &Self::Config) -> Option<Result<ocp_core::Diagnosis, String>> {
+        None
+    }
+    /// The summary with the diagnosis attached (default: unchanged; the
+    /// diagnosis is still written to diagnosis.json and printed).
+    fn with_diagnosis(&self, summary: Self::Summary, _d: &DiagnosisReport) -> Self::Summary {
+        summary
+    }
+}
+
+/// The infeasibility diagnosis as written to `diagnosis.json` and attached
+/// to a summary: which constraint groups must be violated, largest first.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DiagnosisReport {
+    /// Status of the elastic solve.
+    pub status: String,
+    /// Its iterations.
+    pub iterations: usize,
+    /// True when no group needs a violation: the problem is feasible.
+    pub feasible: bool,
+    /// Total violation, in the NLP's scaled units (what is minimised).
+    pub total_scaled_violation: f64,
+    /// The violated groups, largest first.
+    pub groups: Vec<ocp_core::GroupViolation>,
+}
+
+impl DiagnosisReport {
+    /// From a diagnosis.
+    pub fn from_diagnosis(d: &ocp_core::Diagnosis) -> Self {
+        Self {
+            status: format!("{:?}", d.status),
+            iterations: d.iterations,
+            feasible: d.is_feasible(),
+            total_scaled_violation: d.total_violation,
+            groups: d.groups.clone(),
+        }
     }
 }

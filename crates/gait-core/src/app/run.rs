@@ -10,11 +10,12 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use super::command::{Cli, Command, MergeArgs, SweepAction, SweepArgs};
 use super::config::{AppConfig, ConfigError};
 use super::files::{RunFigures, write_all, write_json};
+use super::sections::DiagnoseWhen;
 use super::summary::{RunSummary, mesh_table};
 use super::sweep::{self, ParamRange, PointOutcome, PointSolver, ProgressFile, Shard, SweepRow};
 use super::{
-    EXIT_BAD_CONFIG, EXIT_CHECKS_FAILED, EXIT_OK, EXIT_OUTPUT_FAILED, EXIT_SOLVE_FAILED,
-    GaitPlugin, RunFailure,
+    DiagnosisReport, EXIT_BAD_CONFIG, EXIT_CHECKS_FAILED, EXIT_OK, EXIT_OUTPUT_FAILED,
+    EXIT_SOLVE_FAILED, GaitPlugin, RunFailure,
 };
 
 /// Checks, before any solve, that the output directory can be created and
@@ -81,13 +82,16 @@ fn solve_and_write<P: GaitPlugin>(plugin: &P, cfg: &P::Config, json: bool) -> (u
                 unreachable!()
             };
             let s = plugin.failed_summary(cfg, &status, &message);
+            let (s, report) = diagnosis(plugin, cfg, s, false);
             if let Err(w) = write_all(&dir, &s, None, None) {
                 eprintln!("error: {w}");
             }
+            write_diagnosis(&dir, report.as_ref());
             return (EXIT_SOLVE_FAILED, s);
         }
     };
     let summary = plugin.summary(cfg, &solved);
+    let (summary, report) = diagnosis(plugin, cfg, summary, json);
     say(format!(
         "\n{}\n{}",
         mesh_table(summary.mesh_history()),
@@ -102,6 +106,7 @@ fn solve_and_write<P: GaitPlugin>(plugin: &P, cfg: &P::Config, json: bool) -> (u
     };
     let solution = plugin.solution_json(&solved);
     let written = write_all(&dir, &summary, solution.as_ref(), Some((&traj, &figures)));
+    write_diagnosis(&dir, report.as_ref());
     let code = match (&written, summary.success(), summary.checks_passed()) {
         (Err(_), _, _) => EXIT_OUTPUT_FAILED,
         (_, false, _) => EXIT_SOLVE_FAILED,
@@ -130,6 +135,62 @@ fn solve_and_write<P: GaitPlugin>(plugin: &P, cfg: &P::Config, json: bool) -> (u
         eprintln!("warning: {}", plugin.checks_failed_warning());
     }
     (code, summary)
+}
+
+/// The diagnosis file of a run (written beside summary.json when the
+/// infeasibility diagnosis ran, removed otherwise).
+pub const DIAGNOSIS_FILE: &str = "diagnosis.json";
+
+/// Runs the plugin's infeasibility diagnosis when `solver.diagnose` asks
+/// for it (always, or after a failed solve), prints its report (to stderr
+/// with `quiet`) and attaches it to the summary.
+fn diagnosis<P: GaitPlugin>(
+    plugin: &P,
+    cfg: &P::Config,
+    summary: P::Summary,
+    quiet: bool,
+) -> (P::Summary, Option<DiagnosisReport>) {
+    let wanted = match cfg.solver().diagnose {
+        DiagnoseWhen::Never => false,
+        DiagnoseWhen::OnFailure => !summary.success(),
+        DiagnoseWhen::Always => true,
+    };
+    if !wanted {
+        return (summary, None);
+    }
+    match plugin.diagnose(cfg) {
+        None => (summary, None),
+        Some(Err(e)) => {
+            eprintln!("warning: the infeasibility diagnosis could not run: {e}");
+            (summary, None)
+        }
+        Some(Ok(d)) => {
+            if quiet {
+                eprint!("{}", d.report());
+            } else {
+                print!("\n{}", d.report());
+            }
+            let r = DiagnosisReport::from_diagnosis(&d);
+            (plugin.with_diagnosis(summary, &r), Some(r))
+        }
+    }
+}
+
+/// Writes diagnosis.json, or removes a previous run's.
+fn write_diagnosis(dir: &Path, report: Option<&DiagnosisReport>) {
+    let path = dir.join(DIAGNOSIS_FILE);
+    match report {
+        Some(r) => {
+            if let Err(e) = write_json(r, &path) {
+                eprintln!("error: {e}");
+            }
+        }
+        None => {
+            if path.exists() {
+                std::fs::remove_file(&path).ok();
+            }
+        }
+    }
 }
 
 /// The sweep's point solver of a plugin: [`GaitPlugin::solve`] warm-started

@@ -107,6 +107,23 @@ pub struct SolverConfig {
     /// `…_frac`, `warm_start_mult_bound_push`; 1e-3 as IPOPT). Smaller values
     /// keep a solution pinned to many bounds near its active set.
     pub warm_start_bound_push: f64,
+    /// When to run the infeasibility diagnosis (the elastic problem, which
+    /// names the constraint groups that must be violated): "on-failure"
+    /// (default), "always" (`--diagnose`) or "never".
+    pub diagnose: DiagnoseWhen,
+}
+
+/// When the infeasibility diagnosis runs (`solver.diagnose`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DiagnoseWhen {
+    /// Never.
+    Never,
+    /// After a solve that did not succeed (one solve, not sweep points).
+    #[default]
+    OnFailure,
+    /// After every solve.
+    Always,
 }
 
 impl Default for SolverConfig {
@@ -121,6 +138,7 @@ impl Default for SolverConfig {
             mu_strategy: o.mu_strategy,
             print_level: 5,
             warm_start_bound_push: o.warm_start_bound_push,
+            diagnose: DiagnoseWhen::OnFailure,
         }
     }
 }
@@ -351,6 +369,11 @@ pub const SHARED_KEY_DOCS: &[KeyDoc] = &[
         "solver.warm_start_bound_push",
         "1",
         "warm starts: push from the bounds (absolute and fraction, variables and slacks) and smallest bound multiplier (IPOPT's warm_start_*_push; 1e-3)",
+    ),
+    k(
+        "solver.diagnose",
+        "-",
+        "infeasibility diagnosis (elastic problem naming the constraint groups that must give): \"on-failure\" (default), \"always\" (--diagnose) or \"never\"",
     ),
     k(
         "output.dir",
