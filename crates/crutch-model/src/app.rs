@@ -148,16 +148,14 @@ pub fn summary_from(res: &GaitResult, cfg: &RunConfig) -> Summary {
 }
 
 /// The infeasibility diagnosis of a configuration: the elastic problem of
-/// its style ([`ocp_core::Problem::diagnose`]) on the first mesh of the
-/// schedule, from the style's initial guess.
-pub fn diagnose_config(cfg: &RunConfig) -> Result<ocp_core::Diagnosis, GaitError> {
-    let model = std::sync::Arc::new(crate::CrutchModel::new(&cfg.model)?);
-    let mut opts = crate::gait::style_options_from(cfg);
+/// its style ([`ocp_core::Problem::diagnose`]) on the meshes of `solved`
+/// from its last iterate, or without a solve on the first mesh of the
+/// schedule from the style's initial guess.
+pub fn diagnose_config(
+    cfg: &RunConfig,
+    solved: Option<&GaitResult>,
+) -> Result<ocp_core::Diagnosis, GaitError> {
     let settings = crate::gait::SolveSettings::from_config(cfg);
-    if let Some(&n) = settings.schedule.first() {
-        opts.intervals = n;
-    }
-    let gp = crate::styles::style_for(cfg.gait.style).build(model, &opts)?;
     let options = ocp_core::DiagnosisOptions {
         // the equations of motion, the closed-chain kinematics and the
         // duration copies are identities of the model, not requirements
@@ -169,6 +167,21 @@ pub fn diagnose_config(cfg: &RunConfig) -> Result<ocp_core::Diagnosis, GaitError
         },
         ..Default::default()
     };
+    if let Some(r) = solved {
+        let meshes: Vec<ocp_core::Mesh> =
+            r.solution.phases.iter().map(|p| p.mesh.clone()).collect();
+        let guess = ocp_core::Guess::Solution(Box::new(r.solution.clone()));
+        return Ok(r
+            .gait
+            .problem
+            .diagnose(&meshes, settings.transcription, &guess, &options)?);
+    }
+    let model = std::sync::Arc::new(crate::CrutchModel::new(&cfg.model)?);
+    let mut opts = crate::gait::style_options_from(cfg);
+    if let Some(&n) = settings.schedule.first() {
+        opts.intervals = n;
+    }
+    let gp = crate::styles::style_for(cfg.gait.style).build(model, &opts)?;
     Ok(gp.problem.diagnose(
         &gp.problem.meshes(),
         settings.transcription,
@@ -475,10 +488,15 @@ impl GaitPlugin for CrutchApp {
         solved.solution
     }
 
-    /// The elastic problem of the configured style on the first mesh of the
-    /// schedule, from the style's initial guess (spec §5.7).
-    fn diagnose(&self, cfg: &RunConfig) -> Option<Result<ocp_core::Diagnosis, String>> {
-        Some(diagnose_config(cfg).map_err(|e| e.to_string()))
+    /// The elastic problem of the solve's last mesh from its last iterate,
+    /// or of the configured style on the first mesh from its initial guess
+    /// (spec §5.7) when there was no solve.
+    fn diagnose(
+        &self,
+        cfg: &RunConfig,
+        solved: Option<&GaitResult>,
+    ) -> Option<Result<ocp_core::Diagnosis, String>> {
+        Some(diagnose_config(cfg, solved).map_err(|e| e.to_string()))
     }
 
     fn with_diagnosis(&self, mut summary: Summary, d: &gait_core::app::DiagnosisReport) -> Summary {

@@ -139,10 +139,15 @@ pub trait GaitPlugin: Sync {
         "a post-check failed; see \"checks\" in summary.json".into()
     }
     /// The infeasibility diagnosis of the configured problem (its elastic
-    /// problem on the first mesh, [`ocp_core::Problem::diagnose`]), run
-    /// when a solve fails or `solver.diagnose = "always"` (`--diagnose`).
-    /// `None`: the model offers none.
-    fn diagnose(&self, _cfg: &Self::Config) -> Option<Result<ocp_core::Diagnosis, String>> {
+    /// problem, [`ocp_core::Problem::diagnose`]), run when a solve fails or
+    /// `solver.diagnose = "always"` (`--diagnose`); `solved` is the solve's
+    /// result (its last iterate is the natural start), `None` when the solve
+    /// returned none. `None`: the model offers no diagnosis.
+    fn diagnose(
+        &self,
+        _cfg: &Self::Config,
+        _solved: Option<&Self::Solved>,
+    ) -> Option<Result<ocp_core::Diagnosis, String>> {
         None
     }
     /// The summary with the diagnosis attached (default: unchanged; the

@@ -82,7 +82,7 @@ fn solve_and_write<P: GaitPlugin>(plugin: &P, cfg: &P::Config, json: bool) -> (u
                 unreachable!()
             };
             let s = plugin.failed_summary(cfg, &status, &message);
-            let (s, report) = diagnosis(plugin, cfg, s, false);
+            let (s, report) = diagnosis(plugin, cfg, None, s, false);
             if let Err(w) = write_all(&dir, &s, None, None) {
                 eprintln!("error: {w}");
             }
@@ -91,7 +91,7 @@ fn solve_and_write<P: GaitPlugin>(plugin: &P, cfg: &P::Config, json: bool) -> (u
         }
     };
     let summary = plugin.summary(cfg, &solved);
-    let (summary, report) = diagnosis(plugin, cfg, summary, json);
+    let (summary, report) = diagnosis(plugin, cfg, Some(&solved), summary, json);
     say(format!(
         "\n{}\n{}",
         mesh_table(summary.mesh_history()),
@@ -147,6 +147,7 @@ pub const DIAGNOSIS_FILE: &str = "diagnosis.json";
 fn diagnosis<P: GaitPlugin>(
     plugin: &P,
     cfg: &P::Config,
+    solved: Option<&P::Solved>,
     summary: P::Summary,
     quiet: bool,
 ) -> (P::Summary, Option<DiagnosisReport>) {
@@ -158,7 +159,7 @@ fn diagnosis<P: GaitPlugin>(
     if !wanted {
         return (summary, None);
     }
-    match plugin.diagnose(cfg) {
+    match plugin.diagnose(cfg, solved) {
         None => (summary, None),
         Some(Err(e)) => {
             eprintln!("warning: the infeasibility diagnosis could not run: {e}");
