@@ -219,7 +219,7 @@ pub fn post_checks_with(
                 } else {
                     let used = if e.release { &a.release } else { &a.keep_both };
                     let mismatch = (0..5)
-                        .map(|i| (used.v_plus[i] - post.v[i]).abs())
+                        .map(|i| (used.qd_plus[i] - post.v[i]).abs())
                         .fold(0.0, f64::max);
                     let (used_ok, other_ok) = if e.release {
                         (a.release_consistent, a.keep_both_consistent)

@@ -36,6 +36,7 @@
 pub mod checks;
 pub mod closed_form;
 pub mod gait;
+pub mod gait_model;
 pub mod hip;
 pub mod impact;
 pub mod linalg;

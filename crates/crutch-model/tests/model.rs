@@ -311,7 +311,7 @@ fn strike_reference_numbers_4_3() {
     // Carnot's formula equals the energy difference
     close(
         "carnot",
-        &[carnot_loss(&md, &qc, &vc, &s.release.v_plus)],
+        &[carnot_loss(&md, &qc, &vc, &s.release.qd_plus)],
         &[s.release.energy_change],
         1e-9,
     );

@@ -201,17 +201,18 @@ fn impact_loses_energy_by_carnot() {
             vec![Contact::Tip, Contact::Foot],
         ] {
             let im = impact(&md, &q, &v, &set).unwrap();
-            let carnot = carnot_loss(&md, &q, &v, &im.v_plus);
+            let v_plus: [f64; 5] = im.qd_plus.clone().try_into().unwrap();
+            let carnot = carnot_loss(&md, &q, &v, &v_plus);
             assert!(im.energy_change <= 1e-12, "ΔT = {}", im.energy_change);
             assert!((im.energy_change - carnot).abs() < 1e-9 * (1.0 + carnot.abs()));
             for &c in &set {
-                let cv = md.contact_velocity(c, &q, &im.v_plus);
+                let cv = md.contact_velocity(c, &q, &v_plus);
                 assert!(cv[0].abs() < 1e-11 && cv[1].abs() < 1e-11, "C v+ = 0");
             }
             // impulse–momentum: M Δv = Cᵀ Λ
             let m = md.mass_matrix(&q);
             for i in 0..5 {
-                let lhs: f64 = (0..5).map(|j| m[i][j] * (im.v_plus[j] - v[j])).sum();
+                let lhs: f64 = (0..5).map(|j| m[i][j] * (v_plus[j] - v[j])).sum();
                 let mut rhs = 0.0;
                 for (ci, &c) in set.iter().enumerate() {
                     let cj = md.contact_jacobian(c, &q);

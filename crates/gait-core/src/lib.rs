@@ -17,6 +17,9 @@
 //!   decodes [`GaitMetrics`]: step length and time, speed, impact losses,
 //!   release velocities, contact forces, clearances, work–energy residuals.
 //!
+//! * [`impact`] — the impact map of a contact set, both candidates of a
+//!   strike and their consistency, Carnot's loss, the keep-both approach
+//!   cone.
 //! * [`GaitChecks`] — re-simulation of the inputs and a fine resampling of
 //!   contact forces and clearances ([`GaitProblem::checks`]).
 //! * [`stability`] — the cycle's return map by simulation and its Floquet
@@ -33,6 +36,7 @@ pub mod build;
 pub mod checks;
 pub mod cli;
 pub mod error;
+pub mod impact;
 pub mod metrics;
 pub mod model;
 pub mod output;

@@ -5,6 +5,7 @@
 
 use crate::build::{EFFORT_INTEGRAL, GaitProblem, WORK_INTEGRAL};
 use crate::error::{GaitError, Result};
+use crate::impact::{carnot_loss, normal_velocity};
 use crate::model::GaitModel;
 use crate::stance::{full_state, pinned_velocity, solve_impact_set, stance_dynamics};
 use ocp_core::{Guess, Solution, SolveOptions};
@@ -203,21 +204,13 @@ impl<M: GaitModel> GaitProblem<M> {
             let (q, qm) = full_state(m, c, &xe[..r], &xe[r..])?;
             let b = res.new_contact[i];
             let qp = pinned_velocity(m, b, &q, &om_p)?;
-            let mut mm = vec![0.0; n * n];
-            m.mass_matrix(&q, &mut mm)?;
-            let mut loss = 0.0;
-            for a in 0..n {
-                for bb in 0..n {
-                    loss += 0.5 * (qm[a] - qp[a]) * mm[a * n + bb] * (qm[bb] - qp[bb]);
-                }
-            }
+            let loss = carnot_loss(m, &q, &qm, &qp)?;
             let (tm, _) = m.energy(&q, &qm)?;
             let (tp, _) = m.energy(&q, &qp)?;
             let mut jac = vec![0.0; 2 * n];
             let (pb, _) = m.contact_kinematics(b, &q, &qm, &mut jac)?;
-            let vb: f64 = (0..n).map(|k| jac[n + k] * qm[k]).sum();
-            m.contact_kinematics(c, &q, &qp, &mut jac)?;
-            let va: f64 = (0..n).map(|k| jac[n + k] * qp[k]).sum();
+            let vb = normal_velocity(m, b, &q, &qm)?;
+            let va = normal_velocity(m, c, &q, &qp)?;
             let v = &sol.event_variables[self.strike_events[i]];
             let (_, kb) = solve_impact_set(m, &[b, c], &q, &qm)?;
             strikes.push(StrikeMetrics {

@@ -371,8 +371,14 @@ impl FourPhase {
             let ph = &sol.phases[k_pre];
             let last = ph.tau.len() - 1;
             let (q, v) = two.phases[k_pre].layout.q_v(m, &ph.states[last], &p);
-            let (vp, imp) = crate::impact::impact_velocities(m, &q, &v, &[new, old])
-                .unwrap_or((v, vec![0.0; 4]));
+            let (vp, imp) = crate::impact::impact(m, &q, &v, &[new, old]).map_or_else(
+                || (v, vec![0.0; 4]),
+                |im| {
+                    let mut vp = [0.0; 5];
+                    vp.copy_from_slice(&im.qd_plus);
+                    (vp, im.impulse)
+                },
+            );
             let x = layout.states_from(&q, &vp);
             let z = layout.algebraics_from(&[0.0; 5], &[0.0, 0.5 * mg, 0.0, 0.5 * mg]);
             let g = PhaseGuess {
