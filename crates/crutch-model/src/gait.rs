@@ -8,6 +8,7 @@
 use std::sync::Arc;
 use std::time::Instant;
 
+use ocp_core::refine::{ContinuationOptions, continuation};
 use ocp_core::{Guess, Mesh, Solution, TranscriptionKind};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -315,6 +316,11 @@ impl GaitResult {
     }
 }
 
+/// The unscaled cost `J = Σ ∫τ² dt / (L1 + L2)` of a solution.
+pub fn objective_of(sol: &Solution) -> f64 {
+    sol.phases.iter().map(|p| p.integrals[0]).sum::<f64>() / (sol.parameters[0] + sol.parameters[1])
+}
+
 /// Metrics of a solution (unscaled J from the integrals).
 pub fn metrics(gp: &GaitProblem, sol: &Solution) -> GaitMetrics {
     let l1 = sol.parameters[0];
@@ -433,53 +439,45 @@ pub fn solve_gait_from(
         .map(|(p, _)| p.mesh().num_intervals())
         .unwrap_or(1);
     let start = Instant::now();
-    let mut history: Vec<MeshStep> = Vec::new();
-    let mut iterations = 0;
-    let mut prev: Option<Solution> = warm.cloned();
-    let mut last: Option<(Solution, usize)> = None;
-    for (k, &n) in settings.schedule.iter().enumerate() {
-        let meshes = meshes_for(&gp, n, base, base_ds)?;
-        let mut opts = ocp_core::SolveOptions {
-            transcription: settings.transcription,
-            nlp: settings.nlp.clone(),
-        };
-        let guess = match &prev {
-            None => Guess::Given(gp.guess.clone()),
-            Some(s) => {
-                opts.nlp.mu_init = settings.warm_start_mu_init;
-                opts.nlp.warm_start_init_point = s.transcription == settings.transcription;
-                Guess::Solution(Box::new(s.clone()))
-            }
-        };
-        let t0 = Instant::now();
-        let sol = gp.problem.solve_on(&meshes, &guess, &opts)?;
-        let j = sol.phases.iter().map(|p| p.integrals[0]).sum::<f64>()
-            / (sol.parameters[0] + sol.parameters[1]);
-        let rel = history
-            .last()
-            .filter(|h| h.status == "Success" || h.status == "Acceptable")
-            .map(|h| (j - h.objective).abs() / j.abs().max(1e-300));
-        iterations += sol.iterations;
-        history.push(MeshStep {
-            intervals: n,
-            status: format!("{:?}", sol.status),
-            objective: j,
-            iterations: sol.iterations,
-            seconds: t0.elapsed().as_secs_f64(),
-            relative_change: rel,
-        });
-        let ok = sol.status.is_success();
-        last = Some((sol.clone(), n));
-        if !ok {
-            break;
-        }
-        prev = Some(sol);
-        let converged = rel.is_some_and(|r| r < settings.objective_tolerance);
-        if converged && !settings.solve_all && k + 1 < settings.schedule.len() {
-            break;
-        }
-    }
-    let (solution, intervals) = last.expect("schedule is not empty");
+    let schedule = settings
+        .schedule
+        .iter()
+        .map(|&n| meshes_for(&gp, n, base, base_ds))
+        .collect::<Result<Vec<_>, _>>()?;
+    let opts = ocp_core::SolveOptions {
+        transcription: settings.transcription,
+        nlp: settings.nlp.clone(),
+    };
+    let copts = ContinuationOptions {
+        objective_tolerance: settings.objective_tolerance,
+        solve_all: settings.solve_all,
+        stop_on_failure: true,
+        warm_start: true,
+        warm_mu_init: settings.warm_start_mu_init,
+    };
+    let (steps, solution) = continuation(
+        &gp.problem,
+        &schedule,
+        &Guess::Given(gp.guess.clone()),
+        warm,
+        &opts,
+        &copts,
+        |s| objective_of(s),
+        |_| Ok(()),
+    )?;
+    let history: Vec<MeshStep> = steps
+        .iter()
+        .map(|s| MeshStep {
+            intervals: settings.schedule[s.mesh],
+            status: format!("{:?}", s.status),
+            objective: s.objective,
+            iterations: s.iterations,
+            seconds: s.seconds,
+            relative_change: s.relative_change,
+        })
+        .collect();
+    let iterations = steps.iter().map(|s| s.iterations).sum();
+    let intervals = settings.schedule[steps.last().expect("one solve at least").mesh];
     let metrics = metrics(&gp, &solution);
     let checks = post_checks(&gp, &solution, &metrics);
     Ok(GaitResult {

@@ -12,7 +12,7 @@
 //! OcpNlp: nlp_ipm::NlpProblem (layout documented in [`nlp`])
 //!   │  nlp_ipm::solve
 //!   ▼
-//! Solution (grid, interpolation, JSON/CSV, warm starts) ── refine::refine / refine::convergence_study
+//! Solution (grid, interpolation, JSON/CSV, warm starts) ── refine::refine / refine::continuation / refine::convergence_study
 //! ```
 //!
 //! User functions are written once, generic over

@@ -254,6 +254,132 @@ pub fn refine(
     })
 }
 
+/// Options of [`continuation`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ContinuationOptions {
+    /// Stop once the measured objective changes by less than this relative
+    /// amount between two successive meshes (`|ΔJ| / |J|`); 0 never stops
+    /// early.
+    pub objective_tolerance: f64,
+    /// Solve every mesh of the schedule, whatever the change.
+    pub solve_all: bool,
+    /// Stop at the first solve that does not end in success or an
+    /// acceptable point (its solution is the last one returned).
+    pub stop_on_failure: bool,
+    /// Warm-start each solve after the first from the previous solution
+    /// (`mu_init = warm_mu_init`; primal–dual warm start when the previous
+    /// solution has the same transcription); otherwise every mesh starts
+    /// from the guess with the given options.
+    pub warm_start: bool,
+    /// Initial barrier parameter of warm starts.
+    pub warm_mu_init: f64,
+}
+
+impl Default for ContinuationOptions {
+    fn default() -> Self {
+        ContinuationOptions {
+            objective_tolerance: 0.0,
+            solve_all: true,
+            stop_on_failure: false,
+            warm_start: true,
+            warm_mu_init: 1e-6,
+        }
+    }
+}
+
+/// One solve of a [`continuation`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContinuationStep {
+    /// Index of the mesh in the schedule.
+    pub mesh: usize,
+    /// Intervals per phase.
+    pub intervals: Vec<usize>,
+    /// The measured objective of the solution.
+    pub objective: f64,
+    /// `|J − J_prev| / |J|` against the previous mesh (`None` on the first).
+    pub relative_change: Option<f64>,
+    /// NLP status.
+    pub status: nlp_ipm::Status,
+    /// NLP iterations.
+    pub iterations: usize,
+    /// Wall time of the solve, transcription included (s).
+    pub seconds: f64,
+}
+
+/// A mesh continuation: solve on `schedule[0]` from `guess` (or, when
+/// `warm` is given, warm-started from it), then on each following mesh set
+/// warm-started from the previous solution (see
+/// [`ContinuationOptions::warm_start`]). `measure` gives the objective that
+/// the stopping test compares (e.g. an unscaled cost); `on_solve` sees each
+/// solution as it is found. Returns one [`ContinuationStep`] per solve and
+/// the last solution.
+#[allow(clippy::too_many_arguments)] // the problem, its schedule and start, and the two callbacks
+pub fn continuation(
+    problem: &Problem,
+    schedule: &[Vec<Mesh>],
+    guess: &Guess,
+    warm: Option<&Solution>,
+    opts: &SolveOptions,
+    copts: &ContinuationOptions,
+    measure: impl Fn(&Solution) -> f64,
+    mut on_solve: impl FnMut(&Solution) -> Result<()>,
+) -> Result<(Vec<ContinuationStep>, Solution)> {
+    if schedule.is_empty() {
+        return Err(OcpError::InvalidOption {
+            field: "continuation schedule".into(),
+            value: "[]".into(),
+            expected: "at least one mesh".into(),
+        });
+    }
+    let mut steps: Vec<ContinuationStep> = Vec::new();
+    let mut prev: Option<Solution> = warm.cloned();
+    let mut last: Option<Solution> = None;
+    for (k, meshes) in schedule.iter().enumerate() {
+        let mut o = opts.clone();
+        let g = match (&prev, copts.warm_start) {
+            (Some(s), true) => {
+                o.nlp.mu_init = copts.warm_mu_init;
+                o.nlp.warm_start_init_point = s.transcription == opts.transcription;
+                Guess::Solution(Box::new(s.clone()))
+            }
+            _ => guess.clone(),
+        };
+        let t0 = std::time::Instant::now();
+        let sol = problem.solve_on(meshes, &g, &o)?;
+        let seconds = t0.elapsed().as_secs_f64();
+        on_solve(&sol)?;
+        let j = measure(&sol);
+        let rel = steps
+            .last()
+            .filter(|h| h.status.is_success())
+            .map(|h| (j - h.objective).abs() / j.abs().max(1e-300));
+        steps.push(ContinuationStep {
+            mesh: k,
+            intervals: meshes.iter().map(Mesh::num_intervals).collect(),
+            objective: j,
+            relative_change: rel,
+            status: sol.status,
+            iterations: sol.iterations,
+            seconds,
+        });
+        let ok = sol.status.is_success();
+        if !ok && copts.stop_on_failure {
+            last = Some(sol);
+            break;
+        }
+        let converged = rel.is_some_and(|r| r < copts.objective_tolerance);
+        let stop = converged && !copts.solve_all && k + 1 < schedule.len();
+        if stop {
+            last = Some(sol);
+            break;
+        }
+        prev = Some(sol.clone());
+        last = Some(sol);
+    }
+    Ok((steps, last.expect("the schedule is not empty")))
+}
+
 /// Solve on uniform meshes with `intervals[j]` intervals per phase, in
 /// order; each solve after the first is warm-started from the previous
 /// one if `warm_start`. Returns one [`MeshStep`] per mesh.
@@ -264,27 +390,111 @@ pub fn convergence_study(
     opts: &SolveOptions,
     warm_start: bool,
 ) -> Result<Vec<MeshStep>> {
-    let mut rows = Vec::new();
-    let mut prev: Option<Solution> = None;
-    let ropts = RefineOptions {
+    let schedule: Vec<Vec<Mesh>> = intervals
+        .iter()
+        .map(|&n| {
+            (0..problem.phases.len())
+                .map(|_| Mesh::uniform(n))
+                .collect::<Result<_>>()
+        })
+        .collect::<Result<_>>()?;
+    let copts = ContinuationOptions {
         warm_start,
+        warm_mu_init: RefineOptions::default().warm_mu_init,
         ..Default::default()
     };
-    for &n in intervals {
-        let meshes: Vec<Mesh> = (0..problem.phases.len())
-            .map(|_| Mesh::uniform(n))
-            .collect::<Result<_>>()?;
-        let (g, o) = match (&prev, warm_start) {
-            (Some(s), true) => (
-                Guess::Solution(Box::new(s.clone())),
-                warm_options(opts, &ropts),
-            ),
-            _ => (guess.clone(), opts.clone()),
-        };
-        let sol = problem.solve_on(&meshes, &g, &o)?;
-        let errors = error_estimate(problem, &sol)?;
-        rows.push(step_of(&sol, &errors));
-        prev = Some(sol);
+    let mut rows = Vec::new();
+    if schedule.is_empty() {
+        return Ok(rows);
     }
+    continuation(
+        problem,
+        &schedule,
+        guess,
+        None,
+        opts,
+        &copts,
+        |s| s.objective,
+        |sol| {
+            let errors = error_estimate(problem, sol)?;
+            rows.push(step_of(sol, &errors));
+            Ok(())
+        },
+    )?;
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problems::{brachistochrone, cli::example_options};
+    use crate::transcription::TranscriptionKind;
+
+    fn schedule(problem: &Problem, ns: &[usize]) -> Vec<Vec<Mesh>> {
+        ns.iter()
+            .map(|&n| {
+                (0..problem.phases.len())
+                    .map(|_| Mesh::uniform(n).unwrap())
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The continuation stops once the measured objective settles, solves
+    /// every mesh with `solve_all`, and reports the relative changes.
+    #[test]
+    fn continuation_stops_when_the_objective_settles() {
+        let inst = brachistochrone(10).unwrap();
+        let opts = example_options(TranscriptionKind::Trapezoidal, 0);
+        let sched = schedule(&inst.problem, &[10, 20, 40, 80]);
+        let run = |copts: &ContinuationOptions| {
+            let mut seen = 0;
+            let (steps, last) = continuation(
+                &inst.problem,
+                &sched,
+                &inst.guess,
+                None,
+                &opts,
+                copts,
+                |s| s.objective,
+                |_| {
+                    seen += 1;
+                    Ok(())
+                },
+            )
+            .unwrap();
+            assert_eq!(seen, steps.len());
+            assert_eq!(last.objective, steps.last().unwrap().objective);
+            steps
+        };
+        let all = run(&ContinuationOptions::default());
+        assert_eq!(all.len(), 4);
+        assert!(all[0].relative_change.is_none());
+        let r1 = all[1].relative_change.unwrap();
+        let expect = (all[1].objective - all[0].objective).abs() / all[1].objective.abs();
+        assert_eq!(r1, expect);
+        assert_eq!(all[2].intervals, vec![40]);
+        // a tolerance between the 2nd and 3rd changes stops after the 3rd
+        let (c2, c3) = (r1, all[2].relative_change.unwrap());
+        assert!(c3 < c2);
+        let stop = run(&ContinuationOptions {
+            objective_tolerance: 0.5 * (c2 + c3),
+            solve_all: false,
+            ..Default::default()
+        });
+        assert_eq!(stop.len(), 3);
+        assert!(
+            continuation(
+                &inst.problem,
+                &[],
+                &inst.guess,
+                None,
+                &opts,
+                &ContinuationOptions::default(),
+                |s| s.objective,
+                |_| Ok(()),
+            )
+            .is_err()
+        );
+    }
 }
