@@ -325,8 +325,8 @@ pub fn objective_of(sol: &Solution) -> f64 {
 pub fn metrics(gp: &GaitProblem, sol: &Solution) -> GaitMetrics {
     let l1 = sol.parameters[0];
     let l2 = sol.parameters[1];
-    let stride = l1 + l2;
-    let effort: f64 = sol.phases.iter().map(|p| p.integrals[0]).sum();
+    let stride = gp.goal.distance.eval(&sol.parameters);
+    let effort = gp.goal.integral_of(sol);
     let work: f64 = sol.phases.iter().map(|p| p.integrals[1]).sum();
     let cycle: f64 = sol.phases.iter().map(|p| p.duration).sum();
     let fine = resample(gp, sol, 400);
@@ -462,7 +462,7 @@ pub fn solve_gait_from(
         warm,
         &opts,
         &copts,
-        |s| objective_of(s),
+        |s| gp.goal.value(s),
         |_| Ok(()),
     )?;
     let history: Vec<MeshStep> = steps

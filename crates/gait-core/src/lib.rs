@@ -17,6 +17,9 @@
 //!   decodes [`GaitMetrics`]: step length and time, speed, impact losses,
 //!   release velocities, contact forces, clearances, work–energy residuals.
 //!
+//! * [`goals`] — composable goals for step lengths that are static
+//!   parameters: an integral per distance, a parameter plus a scaled goal,
+//!   a prescribed speed or stride.
 //! * [`impact`] — the impact map of a contact set, both candidates of a
 //!   strike and their consistency, Carnot's loss, the keep-both approach
 //!   cone.
@@ -36,6 +39,7 @@ pub mod build;
 pub mod checks;
 pub mod cli;
 pub mod error;
+pub mod goals;
 pub mod impact;
 pub mod metrics;
 pub mod model;

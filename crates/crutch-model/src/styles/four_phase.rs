@@ -68,7 +68,9 @@ use std::sync::Arc;
 
 use ocp_core::{Endpoint, Event, Problem, ProblemGuess};
 
-use super::parts::{EffortPerDistance, FloorPoint, Transition, TransitionKind, TransitionOptions};
+use super::parts::{
+    FloorPoint, Transition, TransitionKind, TransitionOptions, effort_per_distance,
+};
 use super::two_phase::{add_cost_and_prescriptions, add_step_lengths, guess_steps, impulse_vars};
 use super::{
     EventInfo, GaitProblem, GaitStyle, KeyPoses, PhaseInfo, StyleError, StyleOptions,
@@ -80,31 +82,6 @@ use crate::model::{Contact, CrutchModel, Phase};
 /// Guess of the touchdown gap δ [m/s] in the first stage of the
 /// touchdown-gap start ([`StyleOptions::minimize_touchdown_gap`]).
 pub const TOUCHDOWN_GAP_GUESS: f64 = 5.0;
-
-/// Objective of the touchdown-gap stage: `δ + 1e-4 · base`, with δ the
-/// static parameter `p[param]` [m/s] bounding the soft touchdowns' speed
-/// and `base` the scaled effort per distance (which only picks one of the
-/// cycles with the least δ).
-pub struct TouchdownGapObjective {
-    /// Index of δ in `p`.
-    pub param: usize,
-    /// The gait's objective.
-    pub base: EffortPerDistance,
-}
-
-impl ocp_core::BoundaryFunction for TouchdownGapObjective {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &ocp_core::BoundaryArgs<'_, D>,
-        out: &mut [D],
-    ) {
-        self.base.eval(a, out);
-        out[0] = a.p[self.param] + out[0] * 1e-4;
-    }
-}
 
 /// Four-phase swing-through gait with double support (keep-both impacts).
 #[derive(Clone, Copy, Debug, Default)]
@@ -286,12 +263,12 @@ impl GaitStyle for FourPhase {
         if let Some(param) = gap {
             pb.set_objective(
                 vec![],
-                TouchdownGapObjective {
-                    param,
-                    base: EffortPerDistance {
-                        phases: 4,
-                        scale: opts.cost_scale,
-                    },
+                // δ + 1e-4 · (scaled J): the gait's objective only picks one
+                // of the cycles with the least δ
+                gait_core::goals::ParameterPlus {
+                    parameter: param,
+                    weight: 1e-4,
+                    base: effort_per_distance(4, opts.cost_scale),
                 },
             );
         }
@@ -343,6 +320,7 @@ impl GaitStyle for FourPhase {
             phases,
             strikes,
             cost_scale: opts.cost_scale,
+            goal: effort_per_distance(4, opts.cost_scale),
             model,
         })
     }
@@ -437,7 +415,7 @@ pub fn double_support_alone(
     assembly: crate::config::AssemblyMode,
     guess: DoubleSupportGuess,
 ) -> Result<(Problem, ProblemGuess), StyleError> {
-    use super::parts::{EffortPerDistance, EndpointContactForce};
+    use super::parts::EndpointContactForce;
     use ocp_core::Variable;
     if !matches!(phase, Phase::DoubleSupport1 | Phase::DoubleSupport2) {
         return Err(StyleError::Invalid {
@@ -470,13 +448,7 @@ pub fn double_support_alone(
             offset: layout.num_accels(),
         },
     ));
-    pb.set_objective(
-        vec![],
-        EffortPerDistance {
-            phases: 1,
-            scale: 1e-4,
-        },
-    );
+    pb.set_objective(vec![], effort_per_distance(1, 1e-4));
     let mg = model.derived.m * model.derived.g;
     let t = guess.duration_s;
     let p = [l1, l2, t];

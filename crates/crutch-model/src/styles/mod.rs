@@ -21,8 +21,8 @@
 //!   (`τ²`, shoulder power) and outputs, from a layout and the bounds;
 //! - [`parts::Transition`] is an event for a strike (release or keep-both)
 //!   or a lift-off, with its validity inequalities;
-//! - [`parts::EffortPerDistance`] and [`parts::Prescribed`] are the cost and
-//!   the optional speed/stride prescription.
+//! - [`parts::effort_per_distance`] and `gait_core::goals::Prescribed` are
+//!   the cost and the optional speed/stride prescription.
 //!
 //! The new style's `build` returns a [`GaitProblem`]: the problem, the guess,
 //! and one [`PhaseInfo`] per phase and [`EventInfo`] per strike, which the
@@ -346,6 +346,9 @@ pub struct GaitProblem {
     pub strikes: Vec<EventInfo>,
     /// The factor on J in the NLP objective.
     pub cost_scale: f64,
+    /// The gait's goal J (unscaled by [`gait_core::goals::IntegralPerDistance::value`]):
+    /// the mesh continuation's stopping test and the metrics use it.
+    pub goal: gait_core::goals::IntegralPerDistance,
     /// The model.
     pub model: Arc<CrutchModel>,
 }

@@ -1120,55 +1120,22 @@ impl BoundaryFunction for EndpointContactForce {
     }
 }
 
-/// Objective `J = scale · Σ_ph ∫ τ² dt / (L1 + L2)`.
-pub struct EffortPerDistance {
-    /// Number of phases.
-    pub phases: usize,
-    /// Scale factor (the reported J is unscaled: divide by it).
-    pub scale: f64,
-}
-
-impl BoundaryFunction for EffortPerDistance {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, out: &mut [D]) {
-        let mut s = D::zero();
-        for ph in 0..self.phases {
-            s += a.integrals[ph][0];
-        }
-        out[0] = s / (a.p[0] + a.p[1]) * self.scale;
+/// The stride `L1 + L2 = p[0] + p[1]` \[m\] (the step lengths are the
+/// first two static parameters of every style).
+pub fn stride() -> gait_core::goals::ParameterDistance {
+    gait_core::goals::ParameterDistance {
+        parameters: vec![0, 1],
     }
 }
 
-/// Prescribed average speed `(L1 + L2) − v* Σ T = 0` or stride `L1 + L2 − s* = 0`.
-pub struct Prescribed {
-    /// Number of phases.
-    pub phases: usize,
-    /// Speed [m/s] (if `Some`).
-    pub speed: Option<f64>,
-    /// Stride \[m\] (if `Some`).
-    pub stride: Option<f64>,
-}
-
-impl BoundaryFunction for Prescribed {
-    fn num_outputs(&self) -> usize {
-        self.speed.is_some() as usize + self.stride.is_some() as usize
-    }
-    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, out: &mut [D]) {
-        let mut o = 0;
-        let stride = a.p[0] + a.p[1];
-        if let Some(v) = self.speed {
-            let mut t = D::zero();
-            for ph in 0..self.phases {
-                t += a.duration[ph];
-            }
-            out[o] = stride - t * v;
-            o += 1;
-        }
-        if let Some(s) = self.stride {
-            out[o] = stride - s;
-        }
+/// The objective `J = scale · Σ_ph ∫ τ² dt / (L1 + L2)` over `phases`
+/// phases (the effort is integral 0 of every phase).
+pub fn effort_per_distance(phases: usize, scale: f64) -> gait_core::goals::IntegralPerDistance {
+    gait_core::goals::IntegralPerDistance {
+        phases,
+        integral: 0,
+        distance: stride(),
+        scale,
     }
 }
 

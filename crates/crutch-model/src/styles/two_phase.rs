@@ -27,8 +27,8 @@ use std::sync::Arc;
 use ocp_core::{Endpoint, Event, Problem, ProblemGuess, Variable};
 
 use super::parts::{
-    EffortPerDistance, FloorPoint, Prescribed, TauPeriodic, Transition, TransitionKind,
-    TransitionOptions,
+    FloorPoint, TauPeriodic, Transition, TransitionKind, TransitionOptions, effort_per_distance,
+    stride,
 };
 use super::{
     EventInfo, GaitProblem, GaitStyle, KeyPoses, PhaseInfo, StyleError, StyleOptions,
@@ -105,19 +105,14 @@ pub(crate) fn add_cost_and_prescriptions(
     opts: &StyleOptions,
     phases: usize,
 ) {
-    problem.set_objective(
-        vec![],
-        EffortPerDistance {
-            phases,
-            scale: opts.cost_scale,
-        },
-    );
-    let pr = Prescribed {
+    problem.set_objective(vec![], effort_per_distance(phases, opts.cost_scale));
+    let pr = gait_core::goals::Prescribed {
         phases,
+        distance: stride(),
         speed: opts.prescribed_speed_m_per_s,
         stride: opts.prescribed_stride_m,
     };
-    if pr.speed.is_some() || pr.stride.is_some() {
+    if pr.is_active() {
         problem.add_event(Event::equality("prescribed speed/stride", vec![], pr));
     }
     if opts.tau_periodic {
@@ -330,6 +325,7 @@ impl GaitStyle for TwoPhase {
                 },
             ],
             cost_scale: opts.cost_scale,
+            goal: effort_per_distance(2, opts.cost_scale),
             model,
         })
     }
