@@ -23,7 +23,7 @@
 use ocp_core::Solution;
 use serde::{Deserialize, Serialize};
 
-use crate::gait::{GaitMetrics, decode_point, resample};
+use crate::decode::{GaitMetrics, decode_point, resample};
 use crate::impact::{analyse_strike, keep_both_cone};
 use crate::styles::{GaitProblem, parts::FloorPoint};
 

@@ -35,6 +35,7 @@
 
 pub mod checks;
 pub mod closed_form;
+pub mod decode;
 pub mod gait;
 pub mod gait_model;
 pub mod hip;

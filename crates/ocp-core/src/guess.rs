@@ -59,6 +59,34 @@ pub struct PhaseGuess {
     pub algebraics: Trajectory,
 }
 
+impl PhaseGuess {
+    /// The guess of one phase from phase `k` of a solution: its states,
+    /// controls and algebraics sampled on its own points (times from the
+    /// phase start), its duration, and no initial time. A building block
+    /// for guesses of a *different* problem from a solved one (the same
+    /// problem warm-starts with [`Guess::Solution`]).
+    pub fn from_solution(sol: &Solution, k: usize) -> Self {
+        let ph = &sol.phases[k];
+        let times: Vec<f64> = ph.tau.iter().map(|t| t * ph.duration).collect();
+        PhaseGuess {
+            initial_time: None,
+            duration: Some(ph.duration),
+            states: Trajectory::Samples {
+                times: times.clone(),
+                values: ph.states.clone(),
+            },
+            controls: Trajectory::Samples {
+                times: times.clone(),
+                values: ph.controls.clone(),
+            },
+            algebraics: Trajectory::Samples {
+                times,
+                values: ph.algebraics.clone(),
+            },
+        }
+    }
+}
+
 /// Guess of the whole problem.
 #[derive(Clone, Debug, Default)]
 pub struct ProblemGuess {

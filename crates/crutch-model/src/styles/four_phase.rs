@@ -71,7 +71,7 @@ use ocp_core::{Endpoint, Event, Problem, ProblemGuess};
 use super::parts::{
     FloorPoint, Transition, TransitionKind, TransitionOptions, effort_per_distance,
 };
-use super::two_phase::{add_cost_and_prescriptions, add_step_lengths, guess_steps, impulse_vars};
+use super::shared::{add_cost_and_prescriptions, add_step_lengths, guess_steps, impulse_vars};
 use super::{
     EventInfo, GaitProblem, GaitStyle, KeyPoses, PhaseInfo, StyleError, StyleOptions,
     add_contact_phase, layout_of, phase_guess_from_angles, piecewise_angles,
@@ -344,7 +344,7 @@ impl FourPhase {
         let m = two.model.as_ref();
         let mg = m.derived.m * m.derived.g;
         let p = sol.parameters.clone();
-        let copy = |k: usize| solved_phase_guess(sol, k);
+        let copy = |k: usize| ocp_core::PhaseGuess::from_solution(sol, k);
         let hold = |k_pre: usize, layout: &super::parts::Layout, new: Contact, old: Contact| {
             let ph = &sol.phases[k_pre];
             let last = ph.tau.len() - 1;
@@ -496,7 +496,7 @@ impl FourPhase {
         let m = gp4.model.clone();
         let mg = m.derived.m * m.derived.g;
         let p = [ds1.parameters[0], ds1.parameters[1]];
-        let copy = |s: &ocp_core::Solution| solved_phase_guess(s, 0);
+        let copy = |s: &ocp_core::Solution| ocp_core::PhaseGuess::from_solution(s, 0);
         let angles_at = |k: usize, s: &ocp_core::Solution, end: bool| {
             let ph = &s.phases[0];
             let i = if end { ph.tau.len() - 1 } else { 0 };
@@ -522,30 +522,6 @@ impl FourPhase {
             t3,
             ds2.phases[0].duration,
         ]);
-    }
-}
-
-/// The guess of one phase from a solved phase `k` of `sol`: its states,
-/// controls and algebraics on its own time grid.
-pub fn solved_phase_guess(sol: &ocp_core::Solution, k: usize) -> ocp_core::PhaseGuess {
-    use ocp_core::Trajectory;
-    let ph = &sol.phases[k];
-    let times: Vec<f64> = ph.tau.iter().map(|t| t * ph.duration).collect();
-    ocp_core::PhaseGuess {
-        initial_time: None,
-        duration: Some(ph.duration),
-        states: Trajectory::Samples {
-            times: times.clone(),
-            values: ph.states.clone(),
-        },
-        controls: Trajectory::Samples {
-            times: times.clone(),
-            values: ph.controls.clone(),
-        },
-        algebraics: Trajectory::Samples {
-            times,
-            values: ph.algebraics.clone(),
-        },
     }
 }
 

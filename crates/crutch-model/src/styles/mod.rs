@@ -31,6 +31,7 @@
 
 pub mod four_phase;
 pub mod parts;
+mod shared;
 pub mod two_phase;
 
 use std::sync::Arc;

@@ -24,12 +24,12 @@
 
 use std::sync::Arc;
 
-use ocp_core::{Endpoint, Event, Problem, ProblemGuess, Variable};
+use ocp_core::{Endpoint, Event, Problem, ProblemGuess};
 
 use super::parts::{
-    FloorPoint, TauPeriodic, Transition, TransitionKind, TransitionOptions, effort_per_distance,
-    stride,
+    FloorPoint, Transition, TransitionKind, TransitionOptions, effort_per_distance,
 };
+use super::shared::{add_cost_and_prescriptions, add_step_lengths, guess_steps, impulse_vars};
 use super::{
     EventInfo, GaitProblem, GaitStyle, KeyPoses, PhaseInfo, StyleError, StyleOptions,
     add_contact_phase, impulse_guess, layout_of, phase_guess_from_angles, piecewise_angles,
@@ -58,7 +58,7 @@ impl TwoPhase {
         use ocp_core::Trajectory;
         let mut phases = Vec::new();
         for k in 0..sol.phases.len() {
-            let mut g = super::four_phase::solved_phase_guess(sol, k);
+            let mut g = ocp_core::PhaseGuess::from_solution(sol, k);
             let d = sol.phases[k].duration;
             if let Trajectory::Samples { times, values } = &mut g.algebraics {
                 for (t, z) in times.iter().zip(values.iter_mut()) {
@@ -72,79 +72,6 @@ impl TwoPhase {
         gp.guess.parameters = Some(sol.parameters.clone());
         gp.guess.event_variables = sol.event_variables.iter().cloned().map(Some).collect();
     }
-}
-
-/// Add the impulse event variables `[Λx, Λy]` of one contact (Λy ≥ 0: validity).
-pub(crate) fn impulse_vars(tag: &str, mg: f64) -> Vec<Variable> {
-    vec![
-        Variable::new(format!("Lambda_{tag}x")).nominal(0.05 * mg),
-        Variable::new(format!("Lambda_{tag}y"))
-            .bounds(0.0, f64::INFINITY)
-            .nominal(0.05 * mg),
-    ]
-}
-
-/// Static parameters L1, L2 with their bounds.
-pub(crate) fn add_step_lengths(problem: &mut Problem, opts: &StyleOptions) {
-    let b = &opts.bounds;
-    problem.add_parameter(
-        Variable::new("L1")
-            .bounds(b.l1_m[0], b.l1_m[1])
-            .nominal(1.0),
-    );
-    problem.add_parameter(
-        Variable::new("L2")
-            .bounds(b.l2_m[0], b.l2_m[1])
-            .nominal(1.0),
-    );
-}
-
-/// Objective, optional prescription and optional τ periodicity.
-pub(crate) fn add_cost_and_prescriptions(
-    problem: &mut Problem,
-    opts: &StyleOptions,
-    phases: usize,
-) {
-    problem.set_objective(vec![], effort_per_distance(phases, opts.cost_scale));
-    let pr = gait_core::goals::Prescribed {
-        phases,
-        distance: stride(),
-        speed: opts.prescribed_speed_m_per_s,
-        stride: opts.prescribed_stride_m,
-    };
-    if pr.is_active() {
-        problem.add_event(Event::equality("prescribed speed/stride", vec![], pr));
-    }
-    if opts.tau_periodic {
-        problem.add_event(Event::equality(
-            "tau periodic",
-            vec![Endpoint::start(0), Endpoint::end(phases - 1)],
-            TauPeriodic,
-        ));
-    }
-}
-
-/// Guess values of L1, L2 and durations, honouring a prescription.
-pub(crate) fn guess_steps(opts: &StyleOptions) -> (f64, f64, f64, f64) {
-    let (mut l1, mut l2) = (opts.guess_l1_m, opts.guess_l2_m);
-    if let Some(s) = opts.prescribed_stride_m {
-        let f = s / (l1 + l2);
-        l1 *= f;
-        l2 *= f;
-    }
-    let (mut t1, mut t3) = (opts.guess_t1_s, opts.guess_t3_s);
-    if let Some(v) = opts.prescribed_speed_m_per_s {
-        let f = (l1 + l2) / v / (t1 + t3);
-        t1 *= f;
-        t3 *= f;
-    }
-    let b = &opts.bounds;
-    (
-        l1.clamp(b.l1_m[0], b.l1_m[1]),
-        l2.clamp(b.l2_m[0], b.l2_m[1]),
-        t1.clamp(b.single_support_s[0], b.single_support_s[1]),
-        t3.clamp(b.single_support_s[0], b.single_support_s[1]),
-    )
 }
 
 impl GaitStyle for TwoPhase {
