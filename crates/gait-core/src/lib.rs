@@ -23,6 +23,9 @@
 //! * [`impact`] — the impact map of a contact set, both candidates of a
 //!   strike and their consistency, Carnot's loss, the keep-both approach
 //!   cone.
+//! * [`path`] — model-free rows for contact forces as algebraic variables:
+//!   friction cone with a lift-off window, duration copy, end-point window,
+//!   input continuity, endpoint algebraics.
 //! * [`GaitChecks`] — re-simulation of the inputs and a fine resampling of
 //!   contact forces and clearances ([`GaitProblem::checks`]).
 //! * [`stability`] — the cycle's return map by simulation and its Floquet
@@ -44,6 +47,7 @@ pub mod impact;
 pub mod metrics;
 pub mod model;
 pub mod output;
+pub mod path;
 pub mod stability;
 pub mod stages;
 pub mod stance;

@@ -415,7 +415,7 @@ pub fn double_support_alone(
     assembly: crate::config::AssemblyMode,
     guess: DoubleSupportGuess,
 ) -> Result<(Problem, ProblemGuess), StyleError> {
-    use super::parts::EndpointContactForce;
+    use super::parts::EndpointAlgebraics;
     use ocp_core::Variable;
     if !matches!(phase, Phase::DoubleSupport1 | Phase::DoubleSupport2) {
         return Err(StyleError::Invalid {
@@ -444,8 +444,9 @@ pub fn double_support_alone(
     pb.add_event(Event::equality(
         "lift-off: force of the opening contact zero at the end",
         vec![Endpoint::end(idx)],
-        EndpointContactForce {
+        EndpointAlgebraics {
             offset: layout.num_accels(),
+            count: 2,
         },
     ));
     pb.set_objective(vec![], effort_per_distance(1, 1e-4));

@@ -13,6 +13,11 @@ use num_dual::DualNum;
 use ocp_core::{BoundaryArgs, BoundaryFunction, PhaseFunction, PointArgs};
 use serde::{Deserialize, Serialize};
 
+pub use gait_core::path::{
+    DurationCopy, ENDPOINT_WINDOW, EndpointAlgebraics, FrictionCone, InputContinuity,
+    ReleaseWindow, endpoint_window,
+};
+
 use crate::model::{Contact, CrutchModel};
 
 /// How the dynamics of a phase are written in collocation (spec §5.3):
@@ -368,73 +373,6 @@ impl PhaseFunction for Eom {
     }
 }
 
-/// Friction cone per contact: `λx − μ λy ≤ 0`, `−λx − μ λy ≤ 0`; with a
-/// [`ReleaseWindow`] also the normal force `−λy ≤ 0` of the windowed contact
-/// (whose variable bound is then relaxed), all three windowed at the end
-/// point.
-pub struct FrictionCone {
-    /// μ.
-    pub mu: f64,
-    /// Number of contacts.
-    pub contacts: usize,
-    /// Offset of λ in z.
-    pub offset: usize,
-    /// End-of-phase window of a contact that lifts off at the end.
-    pub release: Option<ReleaseWindow>,
-}
-
-/// End-point window of a contact that lifts off when its phase ends (the
-/// lift-off event imposes `λ = 0` there): its friction-cone rows and its
-/// normal-force row `−λy ≤ 0` get the offset `offset · exp(−((1 − u)/ε)²)`
-/// (u = t/T from the duration copy `p[param]`, ε = [`ENDPOINT_WINDOW`]), so
-/// they hold on every point but the last one. Without it the end point has
-/// `λ = 0` as an equality with `λy ≥ 0` and both cone rows active: an empty
-/// interior (MFCQ fails) on which an interior-point method stalls.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ReleaseWindow {
-    /// Index of the contact in the layout's contacts.
-    pub contact: usize,
-    /// Index in `p` of the copy of the phase duration \[s\].
-    pub param: usize,
-    /// Offset at the end point \[N\].
-    pub offset: f64,
-    /// Lower bound of the contact's normal force on the other points \[N\]
-    /// (the `lambda_y_body_weights` lower bound, 0 by default).
-    pub normal_lower: f64,
-}
-
-impl FrictionCone {
-    /// Number of rows: 2 per contact, plus the windowed normal-force row of
-    /// a releasing contact.
-    pub fn rows(contacts: usize, release: Option<ReleaseWindow>) -> usize {
-        2 * contacts + usize::from(release.is_some())
-    }
-}
-
-impl PhaseFunction for FrictionCone {
-    fn num_outputs(&self) -> usize {
-        Self::rows(self.contacts, self.release)
-    }
-    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, out: &mut [D]) {
-        for c in 0..self.contacts {
-            let lx = a.z[self.offset + 2 * c];
-            let ly = a.z[self.offset + 2 * c + 1];
-            out[2 * c] = lx - ly * self.mu;
-            out[2 * c + 1] = -lx - ly * self.mu;
-        }
-        if let Some(r) = self.release {
-            let c = r.contact;
-            let ly = a.z[self.offset + 2 * c + 1];
-            // phases start at t = 0, so u = t / T
-            let w = -(a.t / a.p[r.param]) + 1.0;
-            let off = (-(w * w) / (ENDPOINT_WINDOW * ENDPOINT_WINDOW)).exp() * r.offset;
-            out[2 * c] -= off;
-            out[2 * c + 1] -= off;
-            out[2 * self.contacts] = -ly + r.normal_lower - off;
-        }
-    }
-}
-
 /// Joint angles `[θ − φ (hip flexion), σ − φ (shoulder flexion)]` \[rad\], and for
 /// the partitioned formulation also `[x, y, ẋ, ẏ]` (dependent coordinates);
 /// for a four-bar also `[σ, φ, σ̇, φ̇, h²]` (the dependent angles and rates,
@@ -555,11 +493,6 @@ pub struct Clearance {
     pub endpoint_offset: f64,
 }
 
-/// Width (in normalised time) of the end-point window of [`Clearance`]: a
-/// Gaussian `exp(−(u/ε)²)` at u = 0 and u = 1; at the nearest interior point
-/// of any practical mesh (u ≥ 1/640) it is below 1e-300.
-pub const ENDPOINT_WINDOW: f64 = 1e-4;
-
 impl PhaseFunction for Clearance {
     fn num_outputs(&self) -> usize {
         1
@@ -568,34 +501,9 @@ impl PhaseFunction for Clearance {
         let (q, _) = self.layout.q_v(&self.ctx.model, a.x, a.p);
         let mut g = self.ctx.model.contact_point(self.point, &q)[1];
         if let Some(k) = self.duration_param {
-            // phases start at t = 0, so u = t / T is the normalised time of the point
-            let u = a.t / a.p[k];
-            let e2 = ENDPOINT_WINDOW * ENDPOINT_WINDOW;
-            let w0 = (-(u * u) / e2).exp();
-            let v = -u + 1.0;
-            let w1 = (-(v * v) / e2).exp();
-            g += (w0 + w1) * self.endpoint_offset;
+            g += endpoint_window(a.t, a.p[k]) * self.endpoint_offset;
         }
         out[0] = g;
-    }
-}
-
-/// `T_phase − p[param] = 0`: a static-parameter copy of a phase duration,
-/// so that phase functions (which see `t` and `p`, not `T`) know the
-/// normalised time `t / T` of a point.
-pub struct DurationCopy {
-    /// Phase index.
-    pub phase: usize,
-    /// Parameter index.
-    pub param: usize,
-}
-
-impl BoundaryFunction for DurationCopy {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, out: &mut [D]) {
-        out[0] = a.duration[self.phase] - a.p[self.param];
     }
 }
 
@@ -1100,26 +1008,6 @@ impl BoundaryFunction for Transition {
     }
 }
 
-/// The force `λ` \[N\] of one contact at a phase endpoint (2 outputs): the
-/// event's single endpoint's algebraics `z[offset..offset + 2]`, with
-/// `offset` = [`Layout::num_accels`] + 2 × (index of the contact in the
-/// layout). For boundary conditions on contact forces (e.g. a double
-/// support studied alone, starting or ending unloaded).
-pub struct EndpointContactForce {
-    /// Offset of the contact's λ in the endpoint's algebraics.
-    pub offset: usize,
-}
-
-impl BoundaryFunction for EndpointContactForce {
-    fn num_outputs(&self) -> usize {
-        2
-    }
-    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, out: &mut [D]) {
-        out[0] = a.endpoints[0].z[self.offset];
-        out[1] = a.endpoints[0].z[self.offset + 1];
-    }
-}
-
 /// The stride `L1 + L2 = p[0] + p[1]` \[m\] (the step lengths are the
 /// first two static parameters of every style).
 pub fn stride() -> gait_core::goals::ParameterDistance {
@@ -1136,17 +1024,5 @@ pub fn effort_per_distance(phases: usize, scale: f64) -> gait_core::goals::Integ
         integral: 0,
         distance: stride(),
         scale,
-    }
-}
-
-/// `τ` continuity across the cycle (optional): `τ_first(0) − τ_last(T) = 0`.
-pub struct TauPeriodic;
-
-impl BoundaryFunction for TauPeriodic {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, out: &mut [D]) {
-        out[0] = a.endpoints[0].u[0] - a.endpoints[1].u[0];
     }
 }

@@ -5,7 +5,7 @@
 use ocp_core::{Endpoint, Event, Problem, Variable};
 
 use super::StyleOptions;
-use super::parts::{TauPeriodic, effort_per_distance, stride};
+use super::parts::{InputContinuity, effort_per_distance, stride};
 
 /// Add the impulse event variables `[Λx, Λy]` of one contact (Λy ≥ 0: validity).
 pub(crate) fn impulse_vars(tag: &str, mg: f64) -> Vec<Variable> {
@@ -52,7 +52,7 @@ pub(crate) fn add_cost_and_prescriptions(
         problem.add_event(Event::equality(
             "tau periodic",
             vec![Endpoint::start(0), Endpoint::end(phases - 1)],
-            TauPeriodic,
+            InputContinuity { input: 0 },
         ));
     }
 }
