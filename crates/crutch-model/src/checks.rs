@@ -24,8 +24,11 @@ use ocp_core::Solution;
 use serde::{Deserialize, Serialize};
 
 use crate::decode::{GaitMetrics, decode_point, resample};
-use crate::impact::{analyse_strike, keep_both_cone};
 use crate::styles::{GaitProblem, parts::FloorPoint};
+use gait_core::post_checks::{
+    StrikeStatement, StrikeTolerances, check_strike, contact_drift, gross_actuator_work,
+    work_energy_residual,
+};
 
 /// Tolerances of the checks.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,41 +65,8 @@ impl Default for CheckTolerances {
     }
 }
 
-/// Result of the impact re-solve at one strike.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ImpactCheck {
-    /// Event name.
-    pub event: String,
-    /// Normal impulse on the old contact under keep-both [N s] (< 0: inconsistent).
-    pub keep_both_old_normal_impulse_ns: f64,
-    /// Normal impulse on the new contact under keep-both [N s].
-    pub keep_both_new_normal_impulse_ns: f64,
-    /// Keep-both candidate consistent.
-    pub keep_both_consistent: bool,
-    /// Normal impulse on the new contact under release [N s].
-    pub release_new_normal_impulse_ns: f64,
-    /// Post-impact normal velocity of the old contact under release [m/s].
-    pub release_old_normal_velocity_m_per_s: f64,
-    /// Release candidate consistent.
-    pub release_consistent: bool,
-    /// True if the style uses the release candidate at this strike.
-    pub style_uses_release: bool,
-    /// max |q̇⁺(OCP) − q̇⁺(re-solved candidate used by the style)|.
-    pub post_velocity_mismatch: f64,
-    /// Kinetic energy lost by the OCP's jump \[J\] (positive).
-    pub energy_loss_j: f64,
-    /// True if the style uses an impact-free touchdown at rest here.
-    pub soft_touchdown: bool,
-    /// max |C_new q̇⁻| of the touching-down contact [m/s].
-    pub touchdown_speed_m_per_s: f64,
-    /// Width of the keep-both admissible approach cone at the strike pose
-    /// \[deg\] (0: only a touchdown at rest is keep-both consistent).
-    pub keep_both_cone_deg: f64,
-    /// Check passed: the used candidate is consistent, the other is not, and
-    /// the OCP agrees with it (soft touchdown: the contact arrives at rest
-    /// within the velocity-drift tolerance and the velocity is continuous).
-    pub passed: bool,
-}
+/// Result of the impact re-solve at one strike (gait-core's generic check).
+pub type ImpactCheck = gait_core::post_checks::StrikeCheck;
 
 /// Drift of one closed contact over one phase.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -150,6 +120,26 @@ pub struct PostChecks {
     pub tolerances: CheckTolerances,
 }
 
+/// The check of a strike whose states the model could not evaluate.
+fn failed_strike(event: &str, release: bool, soft: bool) -> ImpactCheck {
+    ImpactCheck {
+        event: event.to_string(),
+        keep_both_old_normal_impulse_ns: f64::NAN,
+        keep_both_new_normal_impulse_ns: f64::NAN,
+        keep_both_consistent: false,
+        release_new_normal_impulse_ns: f64::NAN,
+        release_old_normal_velocity_m_per_s: f64::NAN,
+        release_consistent: false,
+        style_uses_release: release && !soft,
+        post_velocity_mismatch: f64::NAN,
+        energy_loss_j: f64::NAN,
+        soft_touchdown: soft,
+        touchdown_speed_m_per_s: f64::NAN,
+        keep_both_cone_deg: f64::NAN,
+        passed: false,
+    }
+}
+
 /// Run every check with the default tolerances.
 pub fn post_checks(gp: &GaitProblem, sol: &Solution, metrics: &GaitMetrics) -> PostChecks {
     post_checks_with(gp, sol, metrics, &CheckTolerances::default())
@@ -164,77 +154,31 @@ pub fn post_checks_with(
 ) -> PostChecks {
     let m = gp.model.as_ref();
     // 1. impacts
+    let strike_tol = StrikeTolerances {
+        impact_velocity: tol.impact_velocity,
+        touchdown_speed: tol.drift_velocity_m_per_s,
+    };
     let mut impacts = Vec::new();
     for e in &gp.strikes {
         let pre = decode_point(gp, sol, e.pre_phase, sol.phases[e.pre_phase].tau.len() - 1);
         let post = decode_point(gp, sol, e.post_phase, 0);
-        let loss = -crate::impact::carnot_loss(m, &pre.q, &pre.v, &post.v);
-        let a = analyse_strike(m, &pre.q, &pre.v, e.new, e.old, 0.0);
-        let w = m.contact_velocity(e.new, &pre.q, &pre.v);
-        let touchdown_speed = w[0].abs().max(w[1].abs());
-        let cone_deg = keep_both_cone(m, &pre.q, e.new, e.old).map_or(f64::NAN, |c| c.width_deg);
-        let jump = (0..5)
-            .map(|i| (pre.v[i] - post.v[i]).abs())
-            .fold(0.0, f64::max);
-        let vel_tol = |v: &[f64; 5]| {
-            tol.impact_velocity
-                .max(1e-6 * (1.0 + v.iter().fold(0.0f64, |s, x| s.max(x.abs()))))
+        let statement = match (e.soft, e.release) {
+            (true, _) => StrikeStatement::SoftTouchdown,
+            (false, true) => StrikeStatement::Release,
+            (false, false) => StrikeStatement::KeepBoth,
         };
-        // the fields common to every case; the match fills in the rest
-        let base = ImpactCheck {
-            event: e.name.clone(),
-            keep_both_old_normal_impulse_ns: f64::NAN,
-            keep_both_new_normal_impulse_ns: f64::NAN,
-            keep_both_consistent: false,
-            release_new_normal_impulse_ns: f64::NAN,
-            release_old_normal_velocity_m_per_s: f64::NAN,
-            release_consistent: false,
-            style_uses_release: e.release,
-            post_velocity_mismatch: f64::NAN,
-            energy_loss_j: loss,
-            soft_touchdown: e.soft,
-            touchdown_speed_m_per_s: touchdown_speed,
-            keep_both_cone_deg: cone_deg,
-            passed: false,
-        };
-        let ic = match a {
-            Some(a) => {
-                let analysed = ImpactCheck {
-                    keep_both_old_normal_impulse_ns: a.keep_both_old_normal_impulse,
-                    keep_both_new_normal_impulse_ns: a.keep_both_new_normal_impulse,
-                    keep_both_consistent: a.keep_both_consistent,
-                    release_new_normal_impulse_ns: a.release_new_normal_impulse,
-                    release_old_normal_velocity_m_per_s: a.release_old_normal_velocity,
-                    release_consistent: a.release_consistent,
-                    ..base
-                };
-                if e.soft {
-                    ImpactCheck {
-                        style_uses_release: false,
-                        post_velocity_mismatch: jump,
-                        passed: touchdown_speed <= tol.drift_velocity_m_per_s
-                            && jump <= vel_tol(&post.v),
-                        ..analysed
-                    }
-                } else {
-                    let used = if e.release { &a.release } else { &a.keep_both };
-                    let mismatch = (0..5)
-                        .map(|i| (used.qd_plus[i] - post.v[i]).abs())
-                        .fold(0.0, f64::max);
-                    let (used_ok, other_ok) = if e.release {
-                        (a.release_consistent, a.keep_both_consistent)
-                    } else {
-                        (a.keep_both_consistent, a.release_consistent)
-                    };
-                    ImpactCheck {
-                        post_velocity_mismatch: mismatch,
-                        passed: used_ok && !other_ok && mismatch <= vel_tol(&post.v),
-                        ..analysed
-                    }
-                }
-            }
-            None => base,
-        };
+        let ic = check_strike(
+            m,
+            &e.name,
+            &pre.q,
+            &pre.v,
+            &post.v,
+            e.new.index(),
+            e.old.index(),
+            statement,
+            &strike_tol,
+        )
+        .unwrap_or_else(|_| failed_strike(&e.name, e.release, e.soft));
         impacts.push(ic);
     }
     // 2./3. resampling: λ_y, clearance, drift
@@ -252,13 +196,11 @@ pub fn post_checks_with(
                 FloorPoint::L1 => sol.parameters[0],
                 FloorPoint::Stride => sol.parameters[0] + sol.parameters[1],
             };
-            let (mut dp, mut dv) = (0.0f64, 0.0f64);
-            for p in fine.iter().filter(|p| p.phase == ph) {
-                let r = m.contact_point(c, &p.q);
-                dp = dp.max((r[0] - fx).abs()).max(r[1].abs());
-                let cv = m.contact_velocity(c, &p.q, &p.v);
-                dv = dv.max(cv[0].abs()).max(cv[1].abs());
-            }
+            let samples = fine
+                .iter()
+                .filter(|p| p.phase == ph)
+                .map(|p| (&p.q[..], &p.v[..]));
+            let (dp, dv) = contact_drift(m, c.index(), fx, samples).unwrap_or((f64::NAN, f64::NAN));
             drift.push(DriftCheck {
                 phase: info.name.clone(),
                 contact: c,
@@ -285,14 +227,19 @@ pub fn post_checks_with(
     let work = metrics.shoulder_work_j;
     let mut gross = 0.0;
     for ph in 0..n_ph {
-        let pts: Vec<_> = fine.iter().filter(|p| p.phase == ph).collect();
-        for w in pts.windows(2) {
-            let p0 = (w[0].tau * (w[0].v[2] - w[0].v[3])).abs();
-            let p1 = (w[1].tau * (w[1].v[2] - w[1].v[3])).abs();
-            gross += 0.5 * (p0 + p1) * (w[1].t_phase - w[0].t_phase);
-        }
+        let taus: Vec<[f64; 1]> = fine
+            .iter()
+            .filter(|p| p.phase == ph)
+            .map(|p| [p.tau])
+            .collect();
+        let samples = fine
+            .iter()
+            .filter(|p| p.phase == ph)
+            .zip(&taus)
+            .map(|(p, u)| (p.t_phase, &p.q[..], &p.v[..], &u[..]));
+        gross += gross_actuator_work(m, samples).unwrap_or(f64::NAN);
     }
-    let resid = (work - losses).abs() / losses.abs().max(gross).max(1e-12);
+    let resid = work_energy_residual(work, losses, gross);
     let lambda_ok = min_lambda >= -tol.lambda_y_n;
     let clear_ok = !min_clear.is_finite() || min_clear >= -tol.clearance_m;
     let drift_ok = drift.iter().all(|d| d.passed);

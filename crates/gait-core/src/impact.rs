@@ -82,16 +82,28 @@ pub fn carnot_loss<M: GaitModel>(
     Ok(0.5 * s)
 }
 
-/// Normal velocity `(J_c q̇)_y` of contact `c` \[m/s\] (> 0: leaving the ground).
-pub fn normal_velocity<M: GaitModel>(model: &M, c: usize, q: &[f64], qd: &[f64]) -> Result<f64> {
+/// Velocity `J_c q̇` of contact `c` \[m/s\] (world axes).
+pub fn contact_velocity<M: GaitModel>(
+    model: &M,
+    c: usize,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<[f64; 2]> {
     let n = q.len();
     let mut jac = vec![0.0; 2 * n];
     model.contact_kinematics(c, q, qd, &mut jac)?;
-    let mut s = 0.0;
-    for j in 0..n {
-        s += jac[n + j] * qd[j];
+    let mut v = [0.0; 2];
+    for (r, vr) in v.iter_mut().enumerate() {
+        for j in 0..n {
+            *vr += jac[r * n + j] * qd[j];
+        }
     }
-    Ok(s)
+    Ok(v)
+}
+
+/// Normal velocity `(J_c q̇)_y` of contact `c` \[m/s\] (> 0: leaving the ground).
+pub fn normal_velocity<M: GaitModel>(model: &M, c: usize, q: &[f64], qd: &[f64]) -> Result<f64> {
+    Ok(contact_velocity(model, c, q, qd)?[1])
 }
 
 /// Both candidates at a strike of `new` while `old` was closed, and which

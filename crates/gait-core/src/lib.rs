@@ -26,6 +26,9 @@
 //! * [`path`] — model-free rows for contact forces as algebraic variables:
 //!   friction cone with a lift-off window, duration copy, end-point window,
 //!   input continuity, endpoint algebraics.
+//! * [`post_checks`] — checks on decoded states for any model: both strike
+//!   candidates re-solved against the stated one, contact drift, gross
+//!   actuator work, the work–energy residual.
 //! * [`GaitChecks`] — re-simulation of the inputs and a fine resampling of
 //!   contact forces and clearances ([`GaitProblem::checks`]).
 //! * [`stability`] — the cycle's return map by simulation and its Floquet
@@ -48,6 +51,7 @@ pub mod metrics;
 pub mod model;
 pub mod output;
 pub mod path;
+pub mod post_checks;
 pub mod stability;
 pub mod stages;
 pub mod stance;
