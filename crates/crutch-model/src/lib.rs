@@ -40,7 +40,6 @@ pub mod gait;
 pub mod gait_model;
 pub mod hip;
 pub mod impact;
-pub mod linalg;
 pub mod model;
 pub mod params;
 pub mod planar_model;

@@ -19,9 +19,9 @@ use num_dual::DualNum;
 use crate::closed_form::ClosedForm;
 pub use crate::closed_form::Contact;
 use crate::hip::HipModel;
-use crate::linalg::solve_dense;
 use crate::params::{CrutchParameters, Derived, ParamError};
 use crate::planar_model::PlanarCrutch;
+use autodiff_dyn::planar::solve_dense_in_place;
 
 /// Shoulder moment mapping R (§2.5): τ acts `+` on segment 1, `−` on segment 2.
 pub const SHOULDER_MAP: [f64; 5] = [0.0, 0.0, 1.0, -1.0, 0.0];
@@ -275,7 +275,7 @@ impl CrutchModel {
                 b[row] = -bias[r];
             }
         }
-        solve_dense(n, &mut a, &mut b)?;
+        solve_dense_in_place(&mut a, &mut b, n).ok()?;
         let mut acc = [D::zero(); 5];
         acc.copy_from_slice(&b[..5]);
         Some((acc, b[5..].to_vec()))
@@ -509,9 +509,9 @@ impl CrutchModel {
             a[r * 4..r * 4 + 4].copy_from_slice(&row[..4]);
             b[r] = -(bias[r] + row[4] * w);
         }
-        match solve_dense(4, &mut a, &mut b) {
-            Some(()) => [b[0], b[1], b[2], b[3], w],
-            None => [D::from(f64::NAN); 5],
+        match solve_dense_in_place(&mut a, &mut b, 4) {
+            Ok(()) => [b[0], b[1], b[2], b[3], w],
+            Err(_) => [D::from(f64::NAN); 5],
         }
     }
 

@@ -137,7 +137,7 @@ fn double_support_conserves_energy() {
         }
         b[r] = -row[3] * 0.5;
     }
-    crutch_model::linalg::solve_dense(4, &mut a, &mut b).unwrap();
+    autodiff_dyn::planar::solve_dense_in_place(&mut a, &mut b, 4).unwrap();
     let v = [b[0], b[1], b[2], 0.5, b[3]];
     let (de, dc, dv, _) = simulate(&md, q, v, &[Contact::Foot, Contact::Tip], 0.3, 1e-4);
     assert!(de < 1e-6 && dc < 1e-7 && dv < 1e-7, "{de:e} {dc:e} {dv:e}");
