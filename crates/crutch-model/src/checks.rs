@@ -120,26 +120,6 @@ pub struct PostChecks {
     pub tolerances: CheckTolerances,
 }
 
-/// The check of a strike whose states the model could not evaluate.
-fn failed_strike(event: &str, release: bool, soft: bool) -> ImpactCheck {
-    ImpactCheck {
-        event: event.to_string(),
-        keep_both_old_normal_impulse_ns: f64::NAN,
-        keep_both_new_normal_impulse_ns: f64::NAN,
-        keep_both_consistent: false,
-        release_new_normal_impulse_ns: f64::NAN,
-        release_old_normal_velocity_m_per_s: f64::NAN,
-        release_consistent: false,
-        style_uses_release: release && !soft,
-        post_velocity_mismatch: f64::NAN,
-        energy_loss_j: f64::NAN,
-        soft_touchdown: soft,
-        touchdown_speed_m_per_s: f64::NAN,
-        keep_both_cone_deg: f64::NAN,
-        passed: false,
-    }
-}
-
 /// Run every check with the default tolerances.
 pub fn post_checks(gp: &GaitProblem, sol: &Solution, metrics: &GaitMetrics) -> PostChecks {
     post_checks_with(gp, sol, metrics, &CheckTolerances::default())
@@ -178,7 +158,7 @@ pub fn post_checks_with(
             statement,
             &strike_tol,
         )
-        .unwrap_or_else(|_| failed_strike(&e.name, e.release, e.soft));
+        .unwrap_or_else(|_| ImpactCheck::failed(&e.name, statement));
         impacts.push(ic);
     }
     // 2./3. resampling: λ_y, clearance, drift

@@ -12,7 +12,7 @@
 use gait_core::{GaitModel, Result};
 use num_dual::DualNum;
 
-use crate::model::{Contact, CrutchModel, HIP_MAP, SHOULDER_MAP};
+use crate::model::{Contact, CrutchModel, HIP_MAP};
 
 impl Contact {
     /// The contact's index in [`GaitModel::contact_names`].
@@ -26,48 +26,42 @@ impl Contact {
 
 impl GaitModel for CrutchModel {
     fn num_coordinates(&self) -> usize {
-        5
+        self.planar.gait.num_coordinates()
     }
     fn coordinate_names(&self) -> Vec<String> {
-        ["x", "y", "sigma", "phi", "theta"]
-            .map(String::from)
-            .to_vec()
+        self.planar.gait.coordinate_names()
     }
     fn actuator_names(&self) -> Vec<String> {
-        vec!["tau".into()]
+        self.planar.gait.actuator_names()
     }
     fn contact_names(&self) -> Vec<String> {
-        vec!["tip".into(), "foot".into()]
+        self.planar.gait.contact_names()
     }
     fn mass_matrix<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D], m: &mut [D]) -> Result<()> {
-        Ok(self.planar.model.mass_matrix(q, m)?)
+        self.planar.gait.mass_matrix(q, m)
     }
+    /// The tree's bias forces minus the passive hip moment's generalized
+    /// forces.
     fn bias_forces<D: DualNum<Primitive = f64> + Copy>(
         &self,
         q: &[D],
         qd: &[D],
         h: &mut [D],
     ) -> Result<()> {
-        let pm = &self.planar.model;
-        let mut g = [D::zero(); 5];
-        pm.velocity_product(q, qd, h)?;
-        pm.gravity_forces(q, &mut g)?;
+        self.planar.gait.bias_forces(q, qd, h)?;
         let mh = self.hip.moment_with_damping(q[4] - q[3], qd[4] - qd[3]);
         for i in 0..5 {
-            h[i] -= g[i] + mh * HIP_MAP[i];
+            h[i] -= mh * HIP_MAP[i];
         }
         Ok(())
     }
     fn add_actuator_forces<D: DualNum<Primitive = f64> + Copy>(
         &self,
-        _q: &[D],
+        q: &[D],
         u: &[D],
         out: &mut [D],
     ) -> Result<()> {
-        for i in 0..5 {
-            out[i] += u[0] * SHOULDER_MAP[i];
-        }
-        Ok(())
+        self.planar.gait.add_actuator_forces(q, u, out)
     }
     fn contact_kinematics<D: DualNum<Primitive = f64> + Copy>(
         &self,
@@ -76,31 +70,18 @@ impl GaitModel for CrutchModel {
         qd: &[D],
         jac: &mut [D],
     ) -> Result<([D; 2], [D; 2])> {
-        let p = match c {
-            0 => self.planar.tip,
-            1 => self.planar.foot,
-            _ => {
-                return Err(gait_core::GaitError::InvalidValue {
-                    field: "contact index".into(),
-                    value: c as f64,
-                    expected: "0 (tip) or 1 (foot)".into(),
-                });
-            }
-        };
-        Ok(self.planar.model.point_kinematics(p, q, qd, jac)?)
+        self.planar.gait.contact_kinematics(c, q, qd, jac)
     }
+    /// Kinetic energy, and gravity plus the hip's elastic potential.
     fn energy<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D], qd: &[D]) -> Result<(D, D)> {
-        let pm = &self.planar.model;
-        Ok((
-            pm.kinetic_energy(q, qd)?,
-            pm.potential_energy(q)? + self.hip.potential(q[4] - q[3]),
-        ))
+        let (t, v) = self.planar.gait.energy(q, qd)?;
+        Ok((t, v + self.hip.potential(q[4] - q[3])))
     }
     fn total_mass(&self) -> f64 {
-        self.derived.m
+        self.planar.gait.total_mass()
     }
     fn gravity(&self) -> [f64; 2] {
-        [0.0, -self.derived.g]
+        self.planar.gait.gravity()
     }
     fn figure(&self, q: &[f64]) -> Result<Vec<[[f64; 2]; 2]>> {
         let mut a = [0.0; 5];
@@ -124,7 +105,9 @@ mod tests {
     const V: [f64; 5] = [0.4, -0.2, 1.1, -0.6, 0.9];
 
     /// The trait's terms are the model's own: `M q̈ + h − B τ` equals the
-    /// model's equation-of-motion residual without contacts.
+    /// model's equation-of-motion residual without contacts, the actuator
+    /// map is the shoulder map R, the total mass and gravity are the
+    /// derived values.
     #[test]
     fn trait_terms_equal_the_model_equations() {
         let md = CrutchModel::new(&CrutchParameters::default()).unwrap();
@@ -141,6 +124,11 @@ mod tests {
             let lhs: f64 = (0..5).map(|j| m[i * 5 + j] * a[j]).sum::<f64>() + h[i] - b[i];
             assert!((lhs - r[i]).abs() < 1e-9 * (1.0 + r[i].abs()), "row {i}");
         }
+        let mut r_map = [0.0; 5];
+        md.add_actuator_forces(&Q, &[1.0], &mut r_map).unwrap();
+        assert_eq!(r_map, crate::model::SHOULDER_MAP);
+        assert!((md.total_mass() - md.derived.m).abs() < 1e-12 * md.derived.m);
+        assert_eq!(GaitModel::gravity(&md), [0.0, -md.derived.g]);
         let (t, v) = GaitModel::energy(&md, &Q, &V).unwrap();
         assert!((t + v - md.energy(&Q, &V)).abs() < 1e-10);
         for c in [Contact::Tip, Contact::Foot] {

@@ -18,6 +18,7 @@
 //! `[0,0,0,−1,1]`.
 
 use autodiff_dyn::planar::{BodyId, PlanarModel, PointId};
+use gait_core::PlanarGait;
 use num_dual::DualNum;
 
 use crate::closed_form::Contact;
@@ -38,6 +39,10 @@ pub struct PlanarCrutch {
     pub tip: PointId,
     /// Foot contact point.
     pub foot: PointId,
+    /// The same tree as a `gait_core::PlanarGait`: contacts `"tip"`,
+    /// `"foot"` (in the order of [`Contact::index`]) and the shoulder
+    /// moment `"tau"` on the arms by the trunk.
+    pub gait: PlanarGait,
 }
 
 fn nan<D: DualNum<Primitive = f64> + Copy>() -> D {
@@ -47,7 +52,7 @@ fn nan<D: DualNum<Primitive = f64> + Copy>() -> D {
 impl PlanarCrutch {
     /// Build the description from the derived segment values (validated
     /// parameters: positive masses and finite lengths).
-    pub fn new(d: &Derived) -> Result<Self, autodiff_dyn::Error> {
+    pub fn new(d: &Derived) -> Result<Self, gait_core::GaitError> {
         let mut m = PlanarModel::new();
         m.set_gravity([0.0, -d.g])?;
         let arms = m.add_base_body(d.m1, d.i1)?;
@@ -55,7 +60,13 @@ impl PlanarCrutch {
         let legs = m.add_body_jointed(trunk, [0.0, -d.d2], [0.0, d.d3], d.m3, d.i3)?;
         let tip = m.add_point(arms, [0.0, -d.d1t])?;
         let foot = m.add_point(legs, [0.0, -(d.l3 - d.d3)])?;
+        let gait = PlanarGait::new(m.clone())?
+            .with_coordinate_names(&["x", "y", "sigma", "phi", "theta"])?
+            .with_contact("tip", tip)?
+            .with_contact("foot", foot)?
+            .with_joint_actuator("tau", trunk, arms)?;
         Ok(Self {
+            gait,
             model: m,
             arms,
             trunk,

@@ -71,6 +71,29 @@ pub struct StrikeCheck {
     pub passed: bool,
 }
 
+impl StrikeCheck {
+    /// A failed check with every measured field NaN: the strike of `event`,
+    /// stated as `statement`, whose states could not be evaluated.
+    pub fn failed(event: &str, statement: StrikeStatement) -> Self {
+        StrikeCheck {
+            event: event.to_string(),
+            keep_both_old_normal_impulse_ns: f64::NAN,
+            keep_both_new_normal_impulse_ns: f64::NAN,
+            keep_both_consistent: false,
+            release_new_normal_impulse_ns: f64::NAN,
+            release_old_normal_velocity_m_per_s: f64::NAN,
+            release_consistent: false,
+            style_uses_release: statement == StrikeStatement::Release,
+            post_velocity_mismatch: f64::NAN,
+            energy_loss_j: f64::NAN,
+            soft_touchdown: statement == StrikeStatement::SoftTouchdown,
+            touchdown_speed_m_per_s: f64::NAN,
+            keep_both_cone_deg: f64::NAN,
+            passed: false,
+        }
+    }
+}
+
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
@@ -106,20 +129,10 @@ pub fn check_strike<M: GaitModel>(
     let release = statement == StrikeStatement::Release;
     // the fields common to every case; the match fills in the rest
     let base = StrikeCheck {
-        event: event.to_string(),
-        keep_both_old_normal_impulse_ns: f64::NAN,
-        keep_both_new_normal_impulse_ns: f64::NAN,
-        keep_both_consistent: false,
-        release_new_normal_impulse_ns: f64::NAN,
-        release_old_normal_velocity_m_per_s: f64::NAN,
-        release_consistent: false,
-        style_uses_release: release,
-        post_velocity_mismatch: f64::NAN,
         energy_loss_j: loss,
-        soft_touchdown: soft,
         touchdown_speed_m_per_s: touchdown_speed,
         keep_both_cone_deg: cone_deg,
-        passed: false,
+        ..StrikeCheck::failed(event, statement)
     };
     let Ok(a) = analyse_strike(model, q, qd_minus, new, old, 0.0) else {
         return Ok(base);
