@@ -15,18 +15,22 @@
 //! - [`model`]: [`CrutchModel`], the equations of motion
 //!   `M q̈ + k = kᵉ + R τ + Cᵀ λ` built with `autodiff_dyn::planar`
 //!   ([`planar_model`]), contacts, energies, constrained dynamics;
+//!   [`gait_model`]: the same model as a `gait_core::GaitModel`, so
+//!   gait-core's generic mechanics and checks apply to it;
 //! - [`closed_form`]: the spec's closed forms, the independent cross-check
 //!   (tests: planar == closed form to 1e-9, == spec §2.7 numbers);
 //! - [`hip`]: passive hip moment (Riener & Edrich 1999, locked knee) and its
-//!   potential; [`impact`]: impact maps, both release candidates, Carnot loss;
+//!   potential; [`impact`]: impact maps, both release candidates, Carnot
+//!   loss, keep-both cone (`gait_core::impact` with the model's contacts);
 //! - [`styles`]: gait styles as plugins ([`styles::GaitStyle`]):
 //!   [`styles::TwoPhase`] (recommended, release impacts) and
 //!   [`styles::FourPhase`] (double support, keep-both impacts); the
 //!   [`styles`] module documentation explains how to add a third style
 //!   without touching these;
-//! - [`gait`]: mesh continuation with warm starts ([`gait::solve_default`]),
-//!   decoding of solutions, metrics; [`checks`]: the §5.8 post-checks run on
-//!   every solve.
+//! - [`gait`]: the mesh continuation (`ocp_core::refine::continuation`) with
+//!   warm starts ([`gait::solve_default`]); [`decode`]: decoding of
+//!   solutions, metrics; [`checks`]: the §5.8 post-checks run on every solve
+//!   (`gait_core::post_checks` for the strikes, drift and work–energy).
 //!
 //! The command line (`cli`, `config`, `output`, `plots`, `summary`, `sweep`)
 //! drives these.

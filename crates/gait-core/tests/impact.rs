@@ -40,8 +40,8 @@ fn candidates_equal_the_planar_impact_and_release_test() {
     let mut qd = [0.0; 5];
     let mut imp = [0.0; 2];
     pm.impact(&Q, &V, &[p_new], &mut qd, &mut imp).unwrap();
-    for i in 0..5 {
-        assert!((qd[i] - s.release.qd_plus[i]).abs() < 1e-12);
+    for (a, b) in qd.iter().zip(&s.release.qd_plus) {
+        assert!((a - b).abs() < 1e-12);
     }
     assert!((imp[1] - s.release_new_normal_impulse).abs() < 1e-10);
     let mut sep = [0.0];

@@ -78,7 +78,6 @@ use crutch_model::config::{AssemblyMode, RunConfig};
 use crutch_model::gait::{SolveSettings, solve_gait, solve_gait_from, style_options_from};
 use crutch_model::impact::keep_both_cone;
 use crutch_model::model::{Contact, CrutchModel};
-use crutch_model::styles::four_phase::solved_phase_guess;
 use crutch_model::styles::{FourPhase, GaitStyle, TwoPhase};
 
 /// The double supports' assembly modes: `MODES` = two letters, `f`
@@ -442,10 +441,7 @@ fn main() {
                     model: model.clone(),
                     seams,
                     rho,
-                    base: crutch_model::styles::parts::EffortPerDistance {
-                        phases: 4,
-                        scale: o.cost_scale,
-                    },
+                    base: crutch_model::styles::parts::effort_per_distance(4, o.cost_scale),
                 },
             );
         }
@@ -483,7 +479,10 @@ fn main() {
                 println!("chain failed");
                 return;
             };
-            gp.guess.phases = sols.iter().map(|s| solved_phase_guess(s, 0)).collect();
+            gp.guess.phases = sols
+                .iter()
+                .map(|s| ocp_core::PhaseGuess::from_solution(s, 0))
+                .collect();
             let d: Vec<f64> = sols.iter().map(|s| s.phases[0].duration).collect();
             let l1c = sols[1].parameters[0];
             gp.guess.parameters = Some(vec![l1c, l2c, d[0], d[1], d[2], d[3]]);
@@ -554,7 +553,7 @@ fn main() {
             );
             if let Some(sw) = &sw {
                 let ph = &sw.phases[0];
-                gp.guess.phases[2] = solved_phase_guess(sw, 0);
+                gp.guess.phases[2] = ocp_core::PhaseGuess::from_solution(sw, 0);
                 if let Some(p) = gp.guess.parameters.as_mut() {
                     p[1] = l2;
                     p[4] = ph.duration;
@@ -851,7 +850,7 @@ struct PenalizedClosure {
         crutch_model::styles::parts::Layout,
     )>,
     rho: f64,
-    base: crutch_model::styles::parts::EffortPerDistance,
+    base: gait_core::goals::IntegralPerDistance,
 }
 
 impl ocp_core::BoundaryFunction for PenalizedClosure {
@@ -1500,7 +1499,7 @@ fn chain_forward(
         vec![f64::INFINITY],
     ));
     let ph = &two.solution.phases[0];
-    let g = solved_phase_guess(&two.solution, 0);
+    let g = ocp_core::PhaseGuess::from_solution(&two.solution, 0);
     let guess = ProblemGuess {
         phases: vec![g],
         parameters: Some(vec![l1, l2, ph.duration]),
@@ -1661,13 +1660,7 @@ fn single_support_problem(
         None,
     )
     .ok()?;
-    pb.set_objective(
-        vec![],
-        parts::EffortPerDistance {
-            phases: 1,
-            scale: 1e-4,
-        },
-    );
+    pb.set_objective(vec![], parts::effort_per_distance(1, 1e-4));
     Some((pb, layout, idx))
 }
 
@@ -1765,7 +1758,7 @@ fn soft_ends(
         ));
     }
     let guess = ocp_core::ProblemGuess {
-        phases: vec![solved_phase_guess(&two.solution, k)],
+        phases: vec![ocp_core::PhaseGuess::from_solution(&two.solution, k)],
         parameters: Some(vec![
             two.metrics.step_lengths_m[0],
             two.metrics.step_lengths_m[1],
@@ -1872,8 +1865,8 @@ fn half_cycle(
     use crutch_model::model::Phase;
     use crutch_model::styles::four_phase::{DoubleSupportGuess, double_support_alone};
     use crutch_model::styles::parts::{
-        Ctx, EffortPerDistance, EndpointContactForce, FloorPoint, Formulation, Transition,
-        TransitionKind, TransitionOptions,
+        Ctx, EndpointAlgebraics, FloorPoint, Formulation, Transition, TransitionKind,
+        TransitionOptions, effort_per_distance,
     };
     use crutch_model::styles::{add_contact_phase, layout_of};
     use ocp_core::{Endpoint, Event, Problem, ProblemGuess, Variable};
@@ -2001,23 +1994,18 @@ fn half_cycle(
     pb.add_event(Event::equality(
         "lift-off",
         vec![Endpoint::end(i1)],
-        EndpointContactForce {
+        EndpointAlgebraics {
             offset: ld.num_accels(),
+            count: 2,
         },
     ));
-    pb.set_objective(
-        vec![],
-        EffortPerDistance {
-            phases: 2,
-            scale: 1e-4,
-        },
-    );
+    pb.set_objective(vec![], effort_per_distance(2, 1e-4));
     let k = usize::from(second);
     let (t_s, t_d) = (two.solution.phases[k].duration, ds.phases[0].duration);
     let guess = ProblemGuess {
         phases: vec![
-            solved_phase_guess(&two.solution, k),
-            solved_phase_guess(&ds, 0),
+            ocp_core::PhaseGuess::from_solution(&two.solution, k),
+            ocp_core::PhaseGuess::from_solution(&ds, 0),
         ],
         parameters: Some(vec![l1g, l2g, t_s, t_d]),
         event_variables: vec![None; pb.events().len()],
@@ -2205,9 +2193,9 @@ fn backsim_guess(
     Some((
         vec![
             g1,
-            solved_phase_guess(&d1, 0),
+            ocp_core::PhaseGuess::from_solution(&d1, 0),
             g3,
-            solved_phase_guess(&d2, 0),
+            ocp_core::PhaseGuess::from_solution(&d2, 0),
         ],
         vec![l1, l2, t1, dt2, t3, dt4],
     ))
