@@ -29,7 +29,7 @@ pub struct StyleOptions {
     pub lift_off: crate::config::LiftOffKind,
     /// Four-phase soft touchdowns: allowed residual velocity of the
     /// touching-down contact, per component [m/s] (0: exact; see
-    /// [`parts::TransitionOptions::touchdown_speed_tolerance`]).
+    /// [`super::parts::TransitionOptions::touchdown_speed_tolerance`]).
     pub touchdown_speed_tolerance_m_per_s: f64,
     /// Four-phase: four-bar assembly modes of the first and second double
     /// support.
@@ -55,7 +55,7 @@ pub struct StyleOptions {
     /// Two-phase style, contact-implicit: if set, the swinging contact of
     /// each single support (crutch tips in stance, feet in swing) may touch
     /// down during the phase and carry a force under complementarity with
-    /// this Scholtes relaxation ε ([`parts::PotentialContact`]), so a double
+    /// this Scholtes relaxation ε ([`super::parts::PotentialContact`]), so a double
     /// support can appear inside the phase (entered at rest, left when the
     /// old contact is released at the strike event) without fixing the
     /// phase sequence. `None`: the spec's two-phase statement.
@@ -68,7 +68,7 @@ pub struct StyleOptions {
     /// (default 0: the exact constraint). The clearance is imposed on the
     /// interior collocation points only (spec §3.4): at the two end points,
     /// where the contact is on the floor by the events, a static-parameter
-    /// copy of the phase duration ([`parts::DurationCopy`]) lets the
+    /// copy of the phase duration ([`super::parts::DurationCopy`]) lets the
     /// constraint add a 5 cm offset, so it never duplicates the event
     /// equalities there (a degenerate, LICQ-violating pair that sends the
     /// interior-point method into poor local optima).

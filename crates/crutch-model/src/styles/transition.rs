@@ -120,7 +120,7 @@ pub struct TransitionOptions {
 /// 7. optional impulse friction cone (2 per post contact);
 /// 8. strikes into a four-bar: the pre pose is in the four-bar's assembly
 ///    mode, `mode · (signed shoulder offset from the hip → tip line) ≥ 0`
-///    (1; [`CrutchModel::assembly_side`]). The strike's position rows close
+///    (1; [`crate::model::CrutchModel::assembly_side`]). The strike's position rows close
 ///    the four-bar and θ is continuous, but a closed four-bar has two poses
 ///    per θ: without this row σ and φ could jump between them at the event.
 pub struct Transition {
