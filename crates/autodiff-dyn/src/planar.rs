@@ -1283,9 +1283,11 @@ pub fn solve_dense_in_place<D: DualNum<Primitive = f64> + Copy>(
             }
             b.swap(col, piv);
         }
-        let inv = a[col * s + col].recip();
+        // the multiplier by one division (one rounding, not the two of a
+        // product with the pivot's reciprocal)
+        let piv_val = a[col * s + col];
         for r in col + 1..s {
-            let f = a[r * s + col] * inv;
+            let f = a[r * s + col] / piv_val;
             for j in col..s {
                 let v = a[col * s + j];
                 a[r * s + j] -= f * v;
