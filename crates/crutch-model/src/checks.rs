@@ -24,7 +24,7 @@ use ocp_core::Solution;
 use serde::{Deserialize, Serialize};
 
 use crate::decode::{GaitMetrics, decode_point, resample};
-use crate::styles::{GaitProblem, parts::FloorPoint};
+use crate::styles::GaitProblem;
 use gait_core::post_checks::{
     StrikeStatement, StrikeTolerances, check_strike, contact_drift, gross_actuator_work,
     work_energy_residual,
@@ -170,12 +170,7 @@ pub fn post_checks_with(
     for ph in 0..n_ph {
         let info = &gp.phases[ph];
         for (ci, &c) in info.layout.contacts.iter().enumerate() {
-            let floor = info.layout.floor[ci];
-            let fx = match floor {
-                FloorPoint::Origin => 0.0,
-                FloorPoint::L1 => sol.parameters[0],
-                FloorPoint::Stride => sol.parameters[0] + sol.parameters[1],
-            };
+            let fx = info.layout.floor[ci].x(&sol.parameters);
             let samples = fine
                 .iter()
                 .filter(|p| p.phase == ph)
