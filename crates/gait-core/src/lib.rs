@@ -17,6 +17,18 @@
 //!   decodes [`GaitMetrics`]: step length and time, speed, impact losses,
 //!   release velocities, contact forces, clearances, work–energy residuals.
 //!
+//! * [`goals`] — composable goals for step lengths that are static
+//!   parameters: an integral per distance, a parameter plus a scaled goal,
+//!   a prescribed speed or stride.
+//! * [`impact`] — the impact map of a contact set, both candidates of a
+//!   strike and their consistency, Carnot's loss, the keep-both approach
+//!   cone.
+//! * [`path`] — model-free rows for contact forces as algebraic variables:
+//!   friction cone with a lift-off window, duration copy, end-point window,
+//!   input continuity, endpoint algebraics.
+//! * [`post_checks`] — checks on decoded states for any model: both strike
+//!   candidates re-solved against the stated one, contact drift, gross
+//!   actuator work, the work–energy residual.
 //! * [`GaitChecks`] — re-simulation of the inputs and a fine resampling of
 //!   contact forces and clearances ([`GaitProblem::checks`]).
 //! * [`stability`] — the cycle's return map by simulation and its Floquet
@@ -37,9 +49,13 @@ pub mod build;
 pub mod checks;
 pub mod cli;
 pub mod error;
+pub mod goals;
+pub mod impact;
 pub mod metrics;
 pub mod model;
 pub mod output;
+pub mod path;
+pub mod post_checks;
 pub mod stability;
 pub mod stages;
 pub mod stance;

@@ -68,8 +68,10 @@ use std::sync::Arc;
 
 use ocp_core::{Endpoint, Event, Problem, ProblemGuess};
 
-use super::parts::{EffortPerDistance, FloorPoint, Transition, TransitionKind, TransitionOptions};
-use super::two_phase::{add_cost_and_prescriptions, add_step_lengths, guess_steps, impulse_vars};
+use super::parts::{
+    FloorPoint, Transition, TransitionKind, TransitionOptions, effort_per_distance,
+};
+use super::shared::{add_cost_and_prescriptions, add_step_lengths, guess_steps, impulse_vars};
 use super::{
     EventInfo, GaitProblem, GaitStyle, KeyPoses, PhaseInfo, StyleError, StyleOptions,
     add_contact_phase, layout_of, phase_guess_from_angles, piecewise_angles,
@@ -80,31 +82,6 @@ use crate::model::{Contact, CrutchModel, Phase};
 /// Guess of the touchdown gap δ [m/s] in the first stage of the
 /// touchdown-gap start ([`StyleOptions::minimize_touchdown_gap`]).
 pub const TOUCHDOWN_GAP_GUESS: f64 = 5.0;
-
-/// Objective of the touchdown-gap stage: `δ + 1e-4 · base`, with δ the
-/// static parameter `p[param]` [m/s] bounding the soft touchdowns' speed
-/// and `base` the scaled effort per distance (which only picks one of the
-/// cycles with the least δ).
-pub struct TouchdownGapObjective {
-    /// Index of δ in `p`.
-    pub param: usize,
-    /// The gait's objective.
-    pub base: EffortPerDistance,
-}
-
-impl ocp_core::BoundaryFunction for TouchdownGapObjective {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &ocp_core::BoundaryArgs<'_, D>,
-        out: &mut [D],
-    ) {
-        self.base.eval(a, out);
-        out[0] = a.p[self.param] + out[0] * 1e-4;
-    }
-}
 
 /// Four-phase swing-through gait with double support (keep-both impacts).
 #[derive(Clone, Copy, Debug, Default)]
@@ -286,12 +263,12 @@ impl GaitStyle for FourPhase {
         if let Some(param) = gap {
             pb.set_objective(
                 vec![],
-                TouchdownGapObjective {
-                    param,
-                    base: EffortPerDistance {
-                        phases: 4,
-                        scale: opts.cost_scale,
-                    },
+                // δ + 1e-4 · (scaled J): the gait's objective only picks one
+                // of the cycles with the least δ
+                gait_core::goals::ParameterPlus {
+                    parameter: param,
+                    weight: 1e-4,
+                    base: effort_per_distance(4, opts.cost_scale),
                 },
             );
         }
@@ -343,6 +320,7 @@ impl GaitStyle for FourPhase {
             phases,
             strikes,
             cost_scale: opts.cost_scale,
+            goal: effort_per_distance(4, opts.cost_scale),
             model,
         })
     }
@@ -366,13 +344,19 @@ impl FourPhase {
         let m = two.model.as_ref();
         let mg = m.derived.m * m.derived.g;
         let p = sol.parameters.clone();
-        let copy = |k: usize| solved_phase_guess(sol, k);
+        let copy = |k: usize| ocp_core::PhaseGuess::from_solution(sol, k);
         let hold = |k_pre: usize, layout: &super::parts::Layout, new: Contact, old: Contact| {
             let ph = &sol.phases[k_pre];
             let last = ph.tau.len() - 1;
             let (q, v) = two.phases[k_pre].layout.q_v(m, &ph.states[last], &p);
-            let (vp, imp) = crate::impact::impact_velocities(m, &q, &v, &[new, old])
-                .unwrap_or((v, vec![0.0; 4]));
+            let (vp, imp) = crate::impact::impact(m, &q, &v, &[new, old]).map_or_else(
+                || (v, vec![0.0; 4]),
+                |im| {
+                    let mut vp = [0.0; 5];
+                    vp.copy_from_slice(&im.qd_plus);
+                    (vp, im.impulse)
+                },
+            );
             let x = layout.states_from(&q, &vp);
             let z = layout.algebraics_from(&[0.0; 5], &[0.0, 0.5 * mg, 0.0, 0.5 * mg]);
             let g = PhaseGuess {
@@ -431,7 +415,7 @@ pub fn double_support_alone(
     assembly: crate::config::AssemblyMode,
     guess: DoubleSupportGuess,
 ) -> Result<(Problem, ProblemGuess), StyleError> {
-    use super::parts::{EffortPerDistance, EndpointContactForce};
+    use super::parts::EndpointAlgebraics;
     use ocp_core::Variable;
     if !matches!(phase, Phase::DoubleSupport1 | Phase::DoubleSupport2) {
         return Err(StyleError::Invalid {
@@ -460,17 +444,12 @@ pub fn double_support_alone(
     pb.add_event(Event::equality(
         "lift-off: force of the opening contact zero at the end",
         vec![Endpoint::end(idx)],
-        EndpointContactForce {
+        EndpointAlgebraics {
             offset: layout.num_accels(),
+            count: 2,
         },
     ));
-    pb.set_objective(
-        vec![],
-        EffortPerDistance {
-            phases: 1,
-            scale: 1e-4,
-        },
-    );
+    pb.set_objective(vec![], effort_per_distance(1, 1e-4));
     let mg = model.derived.m * model.derived.g;
     let t = guess.duration_s;
     let p = [l1, l2, t];
@@ -518,7 +497,7 @@ impl FourPhase {
         let m = gp4.model.clone();
         let mg = m.derived.m * m.derived.g;
         let p = [ds1.parameters[0], ds1.parameters[1]];
-        let copy = |s: &ocp_core::Solution| solved_phase_guess(s, 0);
+        let copy = |s: &ocp_core::Solution| ocp_core::PhaseGuess::from_solution(s, 0);
         let angles_at = |k: usize, s: &ocp_core::Solution, end: bool| {
             let ph = &s.phases[0];
             let i = if end { ph.tau.len() - 1 } else { 0 };
@@ -544,30 +523,6 @@ impl FourPhase {
             t3,
             ds2.phases[0].duration,
         ]);
-    }
-}
-
-/// The guess of one phase from a solved phase `k` of `sol`: its states,
-/// controls and algebraics on its own time grid.
-pub fn solved_phase_guess(sol: &ocp_core::Solution, k: usize) -> ocp_core::PhaseGuess {
-    use ocp_core::Trajectory;
-    let ph = &sol.phases[k];
-    let times: Vec<f64> = ph.tau.iter().map(|t| t * ph.duration).collect();
-    ocp_core::PhaseGuess {
-        initial_time: None,
-        duration: Some(ph.duration),
-        states: Trajectory::Samples {
-            times: times.clone(),
-            values: ph.states.clone(),
-        },
-        controls: Trajectory::Samples {
-            times: times.clone(),
-            values: ph.controls.clone(),
-        },
-        algebraics: Trajectory::Samples {
-            times,
-            values: ph.algebraics.clone(),
-        },
     }
 }
 
