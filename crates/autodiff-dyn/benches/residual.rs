@@ -51,6 +51,49 @@ fn bench(c: &mut Criterion) {
     grp.bench_function("weighted hessian AutoDiff", |b| {
         b.iter(|| ad.weighted_hessian(black_box(&x), &w, &mut g, &mut h))
     });
+    // the schemes side by side on this pattern
+    let pat = sp.hessian.clone();
+    grp.bench_function("weighted hessian sparse pairs", |b| {
+        b.iter(|| {
+            autodiff_dyn::autodiff::schemes::hessian_hyper_dual_sparse_pairs(
+                &f,
+                black_box(&x),
+                &w,
+                &pat,
+                &mut g,
+                &mut h,
+            )
+        })
+    });
+    macro_rules! cover {
+        ($nb:literal, $kb:literal) => {
+            let plan = autodiff_dyn::autodiff::CoverPlan::new(20, &pat, $nb, $kb).unwrap();
+            eprintln!(
+                "cover<{}, {}>: cover {} of {} active inputs, {} passes",
+                $nb,
+                $kb,
+                plan.rows.len(),
+                plan.cols.len(),
+                plan.passes()
+            );
+            grp.bench_function(concat!("weighted hessian cover<", $nb, ",", $kb, ">"), |b| {
+                b.iter(|| {
+                    autodiff_dyn::autodiff::schemes::hessian_cover::<_, $nb, $kb>(
+                        &f,
+                        black_box(&x),
+                        &w,
+                        &plan,
+                        None,
+                        &mut h,
+                    )
+                })
+            });
+        };
+    }
+    cover!(4, 4);
+    cover!(8, 8);
+    cover!(8, 16);
+    cover!(16, 8);
     grp.bench_function("weighted hessian central FD", |b| {
         b.iter(|| fd_hessian(&f, black_box(&x), &w, &mut h, &mut xp, &mut yp))
     });

@@ -350,6 +350,24 @@ impl<F: VectorFunction> Differentiable for AutoDiff<F> {
         }
     }
 
+    /// Like [`Differentiable::weighted_hessian`] without the gradient, with
+    /// the same scheme and bitwise the same Hessian; the sparse-pairs
+    /// scheme then skips its gradient-only passes (one per input without a
+    /// lower-pattern entry in its row).
+    fn weighted_hessian_only(&self, x: &[f64], w: &[f64], hess: &mut [f64]) {
+        debug_assert_eq!(x.len(), self.n, "x.len() != num_inputs");
+        debug_assert_eq!(w.len(), self.m, "w.len() != num_outputs");
+        debug_assert_eq!(hess.len(), self.n * self.n, "hess.len() != n*n");
+        match &self.hess {
+            HessScheme::SparsePairs(p) => {
+                schemes::hessian_hyper_dual_sparse_pairs_only(&self.f, x, w, p, hess)
+            }
+            _ => crate::workspace::with_buffer(self.n, 0.0f64, |g| {
+                self.weighted_hessian(x, w, g, hess)
+            }),
+        }
+    }
+
     fn sparsity(&self) -> &Sparsity {
         &self.sparsity
     }
@@ -372,6 +390,114 @@ fn choose_hessian(n: usize, pattern: &[(usize, usize)]) -> HessScheme {
         Some((c, cost)) if cost <= pairs => HessScheme::Colored(c),
         _ => HessScheme::SparsePairs(pattern.to_vec()),
     }
+}
+
+/// The plan of the vertex-cover Hessian scheme
+/// ([`schemes::hessian_cover`]; measured, not selected by [`AutoDiff`]:
+/// with num-dual's `HyperDualSVec64` one pass costs about as much as
+/// 10–60 scalar `HyperDual64` passes, see `benches/residual.rs`).
+///
+/// Every structurally nonzero entry `(i, j)` of a Hessian has `i` or `j` in
+/// the *cover* `rows`: all inputs with a diagonal entry (those entering
+/// nonlinearly), plus a greedy cover of the remaining off-diagonal entries.
+/// An input outside the cover enters every output at most linearly given
+/// the cover inputs (no entry with another non-cover input, no diagonal) —
+/// for an implicit dynamics residual `M(q) q̈ + k(q, q̇) − B τ − Cᵀ(q) λ` that
+/// is q̈, τ and λ, and the cover is (q, q̇). A pass of
+/// `HyperDualSVec64<N, K>` seeds `eps1` over a block of `N` cover inputs
+/// and `eps2` over a block of `K` active inputs (`cols`: all inputs with an
+/// entry), so second-order information is carried only over the nonlinear
+/// inputs, and the cross terms with the linear ones come from the same
+/// pass. Entries are read off directly (`eps1eps2[(row, col)]`), no
+/// compression, no cancellation: the result equals the other schemes' to
+/// rounding.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct CoverPlan {
+    /// The cover (sorted input indices): `eps1` seeds.
+    pub rows: Vec<usize>,
+    /// The active inputs (sorted): `eps2` seeds.
+    pub cols: Vec<usize>,
+    /// `N` and `K` of the `HyperDualSVec64<N, K>` passes.
+    pub nb: usize,
+    /// See `nb`.
+    pub kb: usize,
+    /// Per (row block, column block), row-major: the entries read from that
+    /// pass as `(i, j, row position in block, column position in block)`;
+    /// an empty list means the pass is skipped.
+    pub reads: Vec<Vec<(usize, usize, usize, usize)>>,
+}
+
+impl CoverPlan {
+    /// The plan for the lower pattern `pattern` of an `n×n` Hessian with
+    /// `HyperDualSVec64<nb, kb>` passes; `None` if an index is out of range
+    /// or the pattern is empty.
+    pub fn new(n: usize, pattern: &[(usize, usize)], nb: usize, kb: usize) -> Option<CoverPlan> {
+        if pattern.is_empty() || nb == 0 || kb == 0 {
+            return None;
+        }
+        let mut in_cover = vec![false; n];
+        let mut active = vec![false; n];
+        for &(i, j) in pattern {
+            if i >= n || j >= n {
+                return None;
+            }
+            active[i] = true;
+            active[j] = true;
+            if i == j {
+                in_cover[i] = true;
+            }
+        }
+        // greedy cover of the off-diagonal entries not yet covered
+        loop {
+            let mut deg = vec![0usize; n];
+            for &(i, j) in pattern {
+                if i != j && !in_cover[i] && !in_cover[j] {
+                    deg[i] += 1;
+                    deg[j] += 1;
+                }
+            }
+            let (v, d) = deg
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(&a.0)))
+                .map(|(v, d)| (v, *d))
+                .unwrap_or((0, 0));
+            if d == 0 {
+                break;
+            }
+            in_cover[v] = true;
+        }
+        let rows: Vec<usize> = (0..n).filter(|&i| in_cover[i]).collect();
+        let cols: Vec<usize> = (0..n).filter(|&i| active[i]).collect();
+        let mut rpos = vec![usize::MAX; n];
+        let mut cpos = vec![usize::MAX; n];
+        for (k, &r) in rows.iter().enumerate() {
+            rpos[r] = k;
+        }
+        for (k, &c) in cols.iter().enumerate() {
+            cpos[c] = k;
+        }
+        let (nrb, ncb) = (rows.len().div_ceil(nb), cols.len().div_ceil(kb));
+        let mut reads = vec![Vec::new(); nrb * ncb];
+        for &(i, j) in pattern {
+            let (r, c) = if in_cover[i] { (i, j) } else { (j, i) };
+            let (pr, pc) = (rpos[r], cpos[c]);
+            reads[(pr / nb) * ncb + pc / kb].push((i, j, pr % nb, pc % kb));
+        }
+        Some(CoverPlan {
+            rows,
+            cols,
+            nb,
+            kb,
+            reads,
+        })
+    }
+
+    /// Number of passes per Hessian.
+    pub fn passes(&self) -> usize {
+        self.reads.iter().filter(|r| !r.is_empty()).count()
+    }
+
 }
 
 /// Number of `HyperDualSVec64<N, K>` passes [`schemes::hessian_colored`]
@@ -817,6 +943,107 @@ pub mod schemes {
         });
     }
 
+    /// Weighted Hessian by the vertex-cover plan (see [`super::CoverPlan`]):
+    /// one `HyperDualSVec64<N, K>` pass per (cover block, active block)
+    /// that holds pattern entries, `eps1` over the cover block, `eps2` over
+    /// the active block. Entries outside the pattern are 0, the result is
+    /// exactly symmetric. With `grad`, the gradient comes from the same
+    /// passes for the active inputs and from first-order `DualSVec64<8>`
+    /// passes for the others. `plan.nb == N`, `plan.kb == K` are required.
+    pub fn hessian_cover<F: VectorFunction + ?Sized, const N: usize, const K: usize>(
+        f: &F,
+        x: &[f64],
+        w: &[f64],
+        plan: &super::CoverPlan,
+        mut grad: Option<&mut [f64]>,
+        hess: &mut [f64],
+    ) {
+        assert!(plan.nb == N && plan.kb == K, "cover plan widths");
+        let (n, m) = (x.len(), w.len());
+        let ncb = plan.cols.len().div_ceil(K);
+        hess.fill(0.0);
+        if let Some(g) = grad.as_deref_mut() {
+            g.fill(f64::NAN);
+        }
+        type H<const N: usize, const K: usize> = HyperDualSVec64<N, K>;
+        with_buffer(n + m, H::<N, K>::from_re(0.0), |buf| {
+            let (xd, yd) = buf.split_at_mut(n);
+            for (d, &v) in xd.iter_mut().zip(x) {
+                *d = H::from_re(v);
+            }
+            for (b, reads) in plan.reads.iter().enumerate() {
+                if reads.is_empty() {
+                    continue;
+                }
+                let (rb, cb) = ((b / ncb) * N, (b % ncb) * K);
+                let rows = &plan.rows[rb..plan.rows.len().min(rb + N)];
+                let cols = &plan.cols[cb..plan.cols.len().min(cb + K)];
+                for &c in &plan.cols {
+                    xd[c] = H::from_re(x[c]);
+                }
+                for (k, &r) in rows.iter().enumerate() {
+                    xd[r] = xd[r].derivative1(k);
+                }
+                for (k, &c) in cols.iter().enumerate() {
+                    xd[c] = xd[c].derivative2(k);
+                }
+                for v in yd.iter_mut() {
+                    *v = H::from_re(0.0);
+                }
+                f.eval(xd, yd);
+                let mut s = H::<N, K>::from_re(0.0);
+                for (yr, &wr) in yd.iter().zip(w) {
+                    if wr != 0.0 {
+                        s += *yr * wr;
+                    }
+                }
+                if let Some(h) = &s.eps1eps2.0 {
+                    for &(i, j, r, c) in reads {
+                        let v = h[(r, c)];
+                        hess[i * n + j] = v;
+                        hess[j * n + i] = v;
+                    }
+                }
+                if let Some(g) = grad.as_deref_mut() {
+                    for (k, &r) in rows.iter().enumerate() {
+                        g[r] = s.eps1.0.as_ref().map_or(0.0, |e| e[k]);
+                    }
+                    for (k, &c) in cols.iter().enumerate() {
+                        g[c] = s.eps2.0.as_ref().map_or(0.0, |e| e[k]);
+                    }
+                }
+            }
+        });
+        if let Some(g) = grad {
+            // inputs without Hessian entries (and any NaN): first-order passes
+            let rest: Vec<usize> = (0..n).filter(|&i| g[i].is_nan()).collect();
+            with_buffer(n + m, DualSVec64::<8>::from_re(0.0), |buf| {
+                let (xd, yd) = buf.split_at_mut(n);
+                for block in rest.chunks(8) {
+                    for (d, &v) in xd.iter_mut().zip(x) {
+                        *d = DualSVec64::from_re(v);
+                    }
+                    for (k, &i) in block.iter().enumerate() {
+                        xd[i] = xd[i].derivative(k);
+                    }
+                    for v in yd.iter_mut() {
+                        *v = DualSVec64::from_re(0.0);
+                    }
+                    f.eval(xd, yd);
+                    let mut s = DualSVec64::<8>::from_re(0.0);
+                    for (yr, &wr) in yd.iter().zip(w) {
+                        if wr != 0.0 {
+                            s += *yr * wr;
+                        }
+                    }
+                    for (k, &i) in block.iter().enumerate() {
+                        g[i] = s.eps.0.as_ref().map_or(0.0, |e| e[k]);
+                    }
+                }
+            });
+        }
+    }
+
     /// Weighted Hessian with one `HyperDual64` pass per lower-triangle
     /// entry `(i, j)` of `pattern` (`eps1` on `x_i`, `eps2` on `x_j`); the
     /// gradient entry `i` comes from the same passes, rows without entries
@@ -829,13 +1056,37 @@ pub mod schemes {
         grad: &mut [f64],
         hess: &mut [f64],
     ) {
+        sparse_pairs(f, x, w, pattern, Some(grad), hess)
+    }
+
+    /// [`hessian_hyper_dual_sparse_pairs`] without the gradient: exactly
+    /// one pass per pattern entry (bitwise the same Hessian).
+    pub fn hessian_hyper_dual_sparse_pairs_only<F: VectorFunction + ?Sized>(
+        f: &F,
+        x: &[f64],
+        w: &[f64],
+        pattern: &[(usize, usize)],
+        hess: &mut [f64],
+    ) {
+        sparse_pairs(f, x, w, pattern, None, hess)
+    }
+
+    fn sparse_pairs<F: VectorFunction + ?Sized>(
+        f: &F,
+        x: &[f64],
+        w: &[f64],
+        pattern: &[(usize, usize)],
+        mut grad: Option<&mut [f64]>,
+        hess: &mut [f64],
+    ) {
         let (n, m) = (x.len(), w.len());
         with_buffer(n + m, HyperDual64::from_re(0.0), |buf| {
             let (xd, yd) = buf.split_at_mut(n);
+            for (d, &v) in xd.iter_mut().zip(x) {
+                *d = HyperDual64::from_re(v);
+            }
+            // only the seeded inputs change between passes
             let mut eval = |i: usize, j: Option<usize>| -> HyperDual64 {
-                for (d, &v) in xd.iter_mut().zip(x) {
-                    *d = HyperDual64::from_re(v);
-                }
                 xd[i].eps1 = 1.0;
                 if let Some(j) = j {
                     xd[j].eps2 = 1.0;
@@ -844,6 +1095,10 @@ pub mod schemes {
                     *v = HyperDual64::from_re(0.0);
                 }
                 f.eval(xd, yd);
+                xd[i] = HyperDual64::from_re(x[i]);
+                if let Some(j) = j {
+                    xd[j] = HyperDual64::from_re(x[j]);
+                }
                 let mut s = HyperDual64::from_re(0.0);
                 for (yr, &wr) in yd.iter().zip(w) {
                     if wr != 0.0 {
@@ -853,16 +1108,22 @@ pub mod schemes {
                 s
             };
             hess.fill(0.0);
-            grad.fill(f64::NAN);
+            if let Some(g) = grad.as_deref_mut() {
+                g.fill(f64::NAN);
+            }
             for &(i, j) in pattern {
                 let s = eval(i, Some(j));
-                grad[i] = s.eps1;
+                if let Some(g) = grad.as_deref_mut() {
+                    g[i] = s.eps1;
+                }
                 hess[i * n + j] = s.eps1eps2;
                 hess[j * n + i] = s.eps1eps2;
             }
-            for (i, gi) in grad.iter_mut().enumerate() {
-                if gi.is_nan() {
-                    *gi = eval(i, None).eps1;
+            if let Some(g) = grad {
+                for (i, gi) in g.iter_mut().enumerate() {
+                    if gi.is_nan() {
+                        *gi = eval(i, None).eps1;
+                    }
                 }
             }
         });

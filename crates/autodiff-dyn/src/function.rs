@@ -54,6 +54,13 @@ pub trait Differentiable: Send + Sync {
     /// symmetric, row-major (`hess[i * n + j]`, length n·n), and its
     /// gradient (`grad`, length n) from the same pass.
     fn weighted_hessian(&self, x: &[f64], w: &[f64], grad: &mut [f64], hess: &mut [f64]);
+    /// The dense Hessian of wᵀf(x) as [`Differentiable::weighted_hessian`],
+    /// without the gradient (which some schemes get only from extra
+    /// passes). The default calls `weighted_hessian` with a scratch gradient.
+    fn weighted_hessian_only(&self, x: &[f64], w: &[f64], hess: &mut [f64]) {
+        let mut g = vec![0.0; self.num_inputs()];
+        self.weighted_hessian(x, w, &mut g, hess);
+    }
     /// The sparsity of the Jacobian and of weighted Hessians, computed once.
     fn sparsity(&self) -> &Sparsity;
 }

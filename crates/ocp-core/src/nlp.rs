@@ -180,7 +180,6 @@ pub(crate) struct Scratch {
     y: Vec<f64>,
     j: Vec<f64>,
     w: Vec<f64>,
-    g: Vec<f64>,
     h: Vec<f64>,
 }
 
@@ -1048,10 +1047,9 @@ impl nlp_ipm::NlpProblem for OcpNlp {
                     return;
                 }
                 s.v.resize(n, 0.0);
-                s.g.resize(n, 0.0);
                 s.h.resize(n * n, 0.0);
                 e.gather(x, &mut s.v);
-                f.weighted_hessian(&s.v, &s.w, &mut s.g, &mut s.h);
+                f.weighted_hessian_only(&s.v, &s.w, &mut s.h);
                 for (o, &(k, l)) in out.iter_mut().zip(&f.sparsity().hessian) {
                     *o = s.h[k * n + l];
                 }
