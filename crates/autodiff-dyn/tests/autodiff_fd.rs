@@ -547,3 +547,84 @@ fn empty_function() {
     ad.weighted_hessian(&[], &[], &mut [], &mut []);
     assert!(ad.sparsity().jacobian.is_empty() && ad.sparsity().hessian.is_empty());
 }
+
+/// Nonlinear in x[0..3], linear in x[3..9] (a dynamics-residual shape
+/// `M(q) a + k(q)`), with one input (x[9]) that does not enter at all.
+struct PartlyLinear;
+impl VectorFunction for PartlyLinear {
+    fn num_inputs(&self) -> usize {
+        10
+    }
+    fn num_outputs(&self) -> usize {
+        4
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D], y: &mut [D]) {
+        for (r, yr) in y.iter_mut().enumerate() {
+            let mut s = x[r % 3] * x[r % 3] * x[0].cos();
+            for k in 0..6 {
+                s += x[3 + k] * (x[k % 3] + r as f64).sin() * x[(k + 1) % 3];
+            }
+            *yr = s;
+        }
+    }
+}
+
+/// The gradient-free Hessian is bitwise the Hessian of `weighted_hessian`;
+/// the vertex-cover scheme seeds second order only over the nonlinear
+/// inputs and equals the dense scheme and finite differences.
+#[test]
+fn hessian_only_and_cover_scheme_exact() {
+    let ad = AutoDiff::new(PartlyLinear);
+    let pat = ad.sparsity().hessian.clone();
+    let plan = autodiff_dyn::autodiff::CoverPlan::new(10, &pat, 4, 4).unwrap();
+    assert_eq!(plan.rows, vec![0, 1, 2], "cover = the nonlinear inputs");
+    assert_eq!(plan.cols, (0..9).collect::<Vec<_>>());
+    let mut rng = Rng(11);
+    for _ in 0..5 {
+        let x: Vec<f64> = (0..10).map(|_| rng.next()).collect();
+        let w: Vec<f64> = (0..4).map(|_| rng.next()).collect();
+        let (mut g1, mut h1) = (vec![0.0; 10], vec![0.0; 100]);
+        schemes::hessian_hyper_dual_vec::<PartlyLinear, 16, 1>(
+            &PartlyLinear,
+            &x,
+            &w,
+            &mut g1,
+            &mut h1,
+        );
+        assert!(rel_err(&h1, &fd_hessian_of_values(&PartlyLinear, &x, &w)) < 1e-6);
+        let (mut g, mut h, mut h0) = (vec![0.0; 10], vec![0.0; 100], vec![0.0; 100]);
+        ad.weighted_hessian(&x, &w, &mut g, &mut h);
+        ad.weighted_hessian_only(&x, &w, &mut h0);
+        assert_eq!(h, h0, "weighted_hessian_only is bitwise weighted_hessian");
+        schemes::hessian_hyper_dual_sparse_pairs_only(&PartlyLinear, &x, &w, &pat, &mut h0);
+        schemes::hessian_hyper_dual_sparse_pairs(&PartlyLinear, &x, &w, &pat, &mut g, &mut h);
+        assert_eq!(h, h0, "sparse pairs with and without gradient");
+        assert!(rel_err(&g, &g1) < 1e-14);
+        assert!(rel_err(&h, &h1) < 1e-13);
+        for (nb, kb) in [(4usize, 4usize), (8, 16)] {
+            let plan = autodiff_dyn::autodiff::CoverPlan::new(10, &pat, nb, kb).unwrap();
+            let (mut gc, mut hc) = (vec![0.0; 10], vec![0.0; 100]);
+            if nb == 4 {
+                schemes::hessian_cover::<PartlyLinear, 4, 4>(
+                    &PartlyLinear,
+                    &x,
+                    &w,
+                    &plan,
+                    Some(&mut gc),
+                    &mut hc,
+                );
+            } else {
+                schemes::hessian_cover::<PartlyLinear, 8, 16>(
+                    &PartlyLinear,
+                    &x,
+                    &w,
+                    &plan,
+                    Some(&mut gc),
+                    &mut hc,
+                );
+            }
+            assert!(rel_err(&hc, &h1) < 1e-13, "cover<{nb},{kb}>");
+            assert!(rel_err(&gc, &g1) < 1e-14, "cover<{nb},{kb}> gradient");
+        }
+    }
+}
