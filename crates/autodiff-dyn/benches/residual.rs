@@ -11,6 +11,11 @@
 //! central second differences of wᵀf, 4 evaluations per lower-triangle
 //! entry (2n(n+1) evaluations).
 //!
+//! Also: the gradient-free Hessian (`weighted_hessian_only`, what ocp-core
+//! uses), and the Hessian schemes side by side on this pattern: scalar
+//! sparse pairs against the vertex-cover `HyperDualSVec64<N, K>` scheme
+//! (`eps1` only over the inputs that enter nonlinearly).
+//!
 //! Run: `CARGO_TARGET_DIR=... cargo bench -p autodiff-dyn --bench residual`.
 
 #[path = "support/residual_fn.rs"]
@@ -50,6 +55,9 @@ fn bench(c: &mut Criterion) {
     let (mut g, mut h) = (vec![0.0; 20], vec![0.0; 400]);
     grp.bench_function("weighted hessian AutoDiff", |b| {
         b.iter(|| ad.weighted_hessian(black_box(&x), &w, &mut g, &mut h))
+    });
+    grp.bench_function("weighted hessian only AutoDiff", |b| {
+        b.iter(|| ad.weighted_hessian_only(black_box(&x), &w, &mut h))
     });
     // the schemes side by side on this pattern
     let pat = sp.hessian.clone();

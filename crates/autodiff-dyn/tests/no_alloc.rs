@@ -86,12 +86,14 @@ fn evaluations_do_not_allocate_after_warm_up() {
     ad.value(&x, &mut y);
     ad.jacobian(&x, &mut y, &mut jac);
     ad.weighted_hessian(&x, &w, &mut g, &mut h);
+    ad.weighted_hessian_only(&x, &w, &mut h);
     let before = ALLOCS.load(Ordering::Relaxed);
     for _ in 0..10 {
         ad.value(&x, &mut y);
         ad.jacobian(&x, &mut y, &mut jac);
         ad.weighted_hessian(&x, &w, &mut g, &mut h);
+        ad.weighted_hessian_only(&x, &w, &mut h);
     }
     let after = ALLOCS.load(Ordering::Relaxed);
-    assert_eq!(after - before, 0, "heap allocations in 30 evaluations");
+    assert_eq!(after - before, 0, "heap allocations in 40 evaluations");
 }
