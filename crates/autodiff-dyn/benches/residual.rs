@@ -84,18 +84,21 @@ fn bench(c: &mut Criterion) {
                 plan.cols.len(),
                 plan.passes()
             );
-            grp.bench_function(concat!("weighted hessian cover<", $nb, ",", $kb, ">"), |b| {
-                b.iter(|| {
-                    autodiff_dyn::autodiff::schemes::hessian_cover::<_, $nb, $kb>(
-                        &f,
-                        black_box(&x),
-                        &w,
-                        &plan,
-                        None,
-                        &mut h,
-                    )
-                })
-            });
+            grp.bench_function(
+                concat!("weighted hessian cover<", $nb, ",", $kb, ">"),
+                |b| {
+                    b.iter(|| {
+                        autodiff_dyn::autodiff::schemes::hessian_cover::<_, $nb, $kb>(
+                            &f,
+                            black_box(&x),
+                            &w,
+                            &plan,
+                            None,
+                            &mut h,
+                        )
+                    })
+                },
+            );
         };
     }
     cover!(4, 4);

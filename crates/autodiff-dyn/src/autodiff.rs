@@ -497,7 +497,6 @@ impl CoverPlan {
     pub fn passes(&self) -> usize {
         self.reads.iter().filter(|r| !r.is_empty()).count()
     }
-
 }
 
 /// Number of `HyperDualSVec64<N, K>` passes [`schemes::hessian_colored`]

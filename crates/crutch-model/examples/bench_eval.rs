@@ -70,12 +70,7 @@ fn main() -> Result<(), String> {
     settings.schedule = vec![20, args.intervals];
     settings.solve_all = true;
     let res = solve_gait_from(gp.clone(), &settings, None).map_err(|e| e.to_string())?;
-    let meshes: Vec<Mesh> = res
-        .solution
-        .phases
-        .iter()
-        .map(|p| p.mesh.clone())
-        .collect();
+    let meshes: Vec<Mesh> = res.solution.phases.iter().map(|p| p.mesh.clone()).collect();
     let nlp = gp
         .problem
         .transcribe(
@@ -89,7 +84,9 @@ fn main() -> Result<(), String> {
     nlp.initial_point(&mut x);
     let (mut lam, mut zl, mut zu) = (vec![0.0; m], vec![0.0; n], vec![0.0; n]);
     if !nlp.initial_multipliers(&mut lam, &mut zl, &mut zu) {
-        lam.iter_mut().enumerate().for_each(|(i, l)| *l = 0.1 + (i % 7) as f64 * 0.1);
+        lam.iter_mut()
+            .enumerate()
+            .for_each(|(i, l)| *l = 0.1 + (i % 7) as f64 * 0.1);
     }
     let points: usize = res.solution.phases.iter().map(|p| p.tau.len()).sum();
     let nj = nlp.jacobian_structure().len();
