@@ -48,6 +48,31 @@ fn bench(c: &mut Criterion) {
     grp.bench_function("jacobian AutoDiff", |b| {
         b.iter(|| ad.jacobian(black_box(&x), &mut y, &mut jac))
     });
+    // experiment: the same column grouping with scalar Dual64 passes
+    let jc = autodiff_dyn::autodiff::color_jacobian(9, 20, &sp.jacobian).unwrap();
+    eprintln!("jacobian groups: {}", jc.num_colors);
+    let (mut xs, mut ys) = (
+        vec![autodiff_dyn::num_dual::Dual64::from_re(0.0); 20],
+        vec![autodiff_dyn::num_dual::Dual64::from_re(0.0); 9],
+    );
+    grp.bench_function("jacobian colored scalar Dual64 (experiment)", |b| {
+        b.iter(|| {
+            use autodiff_dyn::VectorFunction;
+            use autodiff_dyn::num_dual::Dual64;
+            let x = black_box(&x);
+            for g in 0..jc.num_colors {
+                for (i, d) in xs.iter_mut().enumerate() {
+                    *d = Dual64::new(x[i], if jc.color[i] == g { 1.0 } else { 0.0 });
+                }
+                f.eval(&xs, &mut ys);
+                for &(r, c) in &jc.entries {
+                    if jc.color[c] == g {
+                        jac[r * 20 + c] = ys[r].eps;
+                    }
+                }
+            }
+        })
+    });
     let (mut xp, mut yp, mut ym) = (vec![0.0; 20], vec![0.0; 9], vec![0.0; 9]);
     grp.bench_function("jacobian central FD", |b| {
         b.iter(|| fd_jacobian(&f, black_box(&x), &mut jac, &mut xp, &mut yp, &mut ym))
