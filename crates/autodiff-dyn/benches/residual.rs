@@ -11,6 +11,11 @@
 //! central second differences of wᵀf, 4 evaluations per lower-triangle
 //! entry (2n(n+1) evaluations).
 //!
+//! Also: the gradient-free Hessian (`weighted_hessian_only`, what ocp-core
+//! uses), and the Hessian schemes side by side on this pattern: scalar
+//! sparse pairs against the vertex-cover `HyperDualSVec64<N, K>` scheme
+//! (`eps1` only over the inputs that enter nonlinearly).
+//!
 //! Run: `CARGO_TARGET_DIR=... cargo bench -p autodiff-dyn --bench residual`.
 
 #[path = "support/residual_fn.rs"]
@@ -43,6 +48,31 @@ fn bench(c: &mut Criterion) {
     grp.bench_function("jacobian AutoDiff", |b| {
         b.iter(|| ad.jacobian(black_box(&x), &mut y, &mut jac))
     });
+    // experiment: the same column grouping with scalar Dual64 passes
+    let jc = autodiff_dyn::autodiff::color_jacobian(9, 20, &sp.jacobian).unwrap();
+    eprintln!("jacobian groups: {}", jc.num_colors);
+    let (mut xs, mut ys) = (
+        vec![autodiff_dyn::num_dual::Dual64::from_re(0.0); 20],
+        vec![autodiff_dyn::num_dual::Dual64::from_re(0.0); 9],
+    );
+    grp.bench_function("jacobian colored scalar Dual64 (experiment)", |b| {
+        b.iter(|| {
+            use autodiff_dyn::VectorFunction;
+            use autodiff_dyn::num_dual::Dual64;
+            let x = black_box(&x);
+            for g in 0..jc.num_colors {
+                for (i, d) in xs.iter_mut().enumerate() {
+                    *d = Dual64::new(x[i], if jc.color[i] == g { 1.0 } else { 0.0 });
+                }
+                f.eval(&xs, &mut ys);
+                for &(r, c) in &jc.entries {
+                    if jc.color[c] == g {
+                        jac[r * 20 + c] = ys[r].eps;
+                    }
+                }
+            }
+        })
+    });
     let (mut xp, mut yp, mut ym) = (vec![0.0; 20], vec![0.0; 9], vec![0.0; 9]);
     grp.bench_function("jacobian central FD", |b| {
         b.iter(|| fd_jacobian(&f, black_box(&x), &mut jac, &mut xp, &mut yp, &mut ym))
@@ -51,6 +81,55 @@ fn bench(c: &mut Criterion) {
     grp.bench_function("weighted hessian AutoDiff", |b| {
         b.iter(|| ad.weighted_hessian(black_box(&x), &w, &mut g, &mut h))
     });
+    grp.bench_function("weighted hessian only AutoDiff", |b| {
+        b.iter(|| ad.weighted_hessian_only(black_box(&x), &w, &mut h))
+    });
+    // the schemes side by side on this pattern
+    let pat = sp.hessian.clone();
+    grp.bench_function("weighted hessian sparse pairs", |b| {
+        b.iter(|| {
+            autodiff_dyn::autodiff::schemes::hessian_hyper_dual_sparse_pairs(
+                &f,
+                black_box(&x),
+                &w,
+                &pat,
+                &mut g,
+                &mut h,
+            )
+        })
+    });
+    macro_rules! cover {
+        ($nb:literal, $kb:literal) => {
+            let plan = autodiff_dyn::autodiff::CoverPlan::new(20, &pat, $nb, $kb).unwrap();
+            eprintln!(
+                "cover<{}, {}>: cover {} of {} active inputs, {} passes",
+                $nb,
+                $kb,
+                plan.rows.len(),
+                plan.cols.len(),
+                plan.passes()
+            );
+            grp.bench_function(
+                concat!("weighted hessian cover<", $nb, ",", $kb, ">"),
+                |b| {
+                    b.iter(|| {
+                        autodiff_dyn::autodiff::schemes::hessian_cover::<_, $nb, $kb>(
+                            &f,
+                            black_box(&x),
+                            &w,
+                            &plan,
+                            None,
+                            &mut h,
+                        )
+                    })
+                },
+            );
+        };
+    }
+    cover!(4, 4);
+    cover!(8, 8);
+    cover!(8, 16);
+    cover!(16, 8);
     grp.bench_function("weighted hessian central FD", |b| {
         b.iter(|| fd_hessian(&f, black_box(&x), &w, &mut h, &mut xp, &mut yp))
     });
