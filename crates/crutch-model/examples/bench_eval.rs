@@ -16,7 +16,7 @@
 use std::time::Instant;
 
 use clap::Parser;
-use crutch_model::cli::CommonArgs;
+use crutch_model::app::CommonArgs;
 use crutch_model::gait::{SolveSettings, solve_gait_from, style_options_from};
 use crutch_model::model::CrutchModel;
 use crutch_model::styles::style_for;
