@@ -1,48 +1,9 @@
 //! The elastic problem (`Problem::diagnose`) on a problem whose
 //! infeasibility is known in closed form.
 
+mod common;
+use common::{DoubleIntegrator, Effort, ScaledIntegral};
 use ocp_core::*;
-
-struct Di;
-impl PhaseFunction for Di {
-    fn num_outputs(&self) -> usize {
-        2
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &PointArgs<'_, D>,
-        o: &mut [D],
-    ) {
-        o[0] = a.x[1];
-        o[1] = a.u[0];
-    }
-}
-struct U2;
-impl PhaseFunction for U2 {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &PointArgs<'_, D>,
-        o: &mut [D],
-    ) {
-        o[0] = a.u[0] * a.u[0];
-    }
-}
-struct Half;
-impl BoundaryFunction for Half {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &BoundaryArgs<'_, D>,
-        o: &mut [D],
-    ) {
-        o[0] = a.integrals[0][0] * 0.5;
-    }
-}
 
 /// Rest to rest over 1 m with |u| ≤ 2 m/s² in a fixed time T: feasible
 /// only for T ≥ 2 √(d/a) = √2 s (bang-bang).
@@ -52,11 +13,11 @@ fn rest_to_rest(duration: f64) -> Problem {
     ph.add_state(Variable::new("v").fixed_initial(0.0).fixed_final(0.0));
     ph.add_control(Variable::new("u").bounds(-2.0, 2.0));
     ph.set_duration(TimeSpec::fixed(duration));
-    ph.set_dynamics(Di);
-    ph.add_integrand(&["u2"], U2);
+    ph.set_dynamics(DoubleIntegrator);
+    ph.add_integrand(&["u2"], Effort(1.0));
     let mut pb = Problem::new("rest to rest");
     pb.add_phase(ph);
-    pb.set_objective(vec![], Half);
+    pb.set_objective(vec![], ScaledIntegral(0.5));
     pb
 }
 

@@ -3,51 +3,12 @@
 //! starting point of the integral variable follows it, and bad nominals are
 //! typed errors.
 
+mod common;
+use common::{DoubleIntegrator, Effort, ScaledIntegral};
 use ocp_core::*;
 
-struct Di;
-impl PhaseFunction for Di {
-    fn num_outputs(&self) -> usize {
-        2
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &PointArgs<'_, D>,
-        o: &mut [D],
-    ) {
-        o[0] = a.x[1];
-        o[1] = a.u[0];
-    }
-}
-
 /// 1000 u²: an integral of order 10³–10⁴, far from the default nominal 1.
-struct BigEffort;
-impl PhaseFunction for BigEffort {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &PointArgs<'_, D>,
-        o: &mut [D],
-    ) {
-        o[0] = a.u[0] * a.u[0] * 1000.0;
-    }
-}
-
-struct Half;
-impl BoundaryFunction for Half {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &BoundaryArgs<'_, D>,
-        o: &mut [D],
-    ) {
-        o[0] = a.integrals[0][0] * 0.5e-3;
-    }
-}
+const BIG_EFFORT: Effort = Effort(1000.0);
 
 /// Bryson–Denham without the state bound: x(0) = x(1) = 0, v(0) = 1,
 /// v(1) = −1, min ½∫u² dt, exact J = 2 (u = 6t − 4 on the continuous
@@ -59,14 +20,14 @@ fn bryson_denham(nominal: Option<f64>) -> Problem {
     ph.add_state(Variable::new("v").fixed_initial(1.0).fixed_final(-1.0));
     ph.add_control(Variable::new("u"));
     ph.set_duration(TimeSpec::fixed(1.0));
-    ph.set_dynamics(Di);
+    ph.set_dynamics(DoubleIntegrator);
     match nominal {
-        Some(v) => ph.add_scaled_integrand(&["effort"], BigEffort, vec![v]),
-        None => ph.add_integrand(&["effort"], BigEffort),
+        Some(v) => ph.add_scaled_integrand(&["effort"], BIG_EFFORT, vec![v]),
+        None => ph.add_integrand(&["effort"], BIG_EFFORT),
     };
     let mut pb = Problem::new("bd");
     pb.add_phase(ph);
-    pb.set_objective(vec![], Half);
+    pb.set_objective(vec![], ScaledIntegral(0.5e-3));
     pb
 }
 
@@ -124,11 +85,11 @@ fn bad_integral_nominals_are_typed_errors() {
         ph.add_state(Variable::new("x"));
         ph.add_state(Variable::new("v"));
         ph.add_control(Variable::new("u"));
-        ph.set_dynamics(Di);
-        ph.add_scaled_integrand(&["effort"], BigEffort, nominal);
+        ph.set_dynamics(DoubleIntegrator);
+        ph.add_scaled_integrand(&["effort"], BIG_EFFORT, nominal);
         let mut pb = Problem::new("bd");
         pb.add_phase(ph);
-        pb.set_objective(vec![], Half);
+        pb.set_objective(vec![], ScaledIntegral(0.5e-3));
         let err = pb
             .solve(&Guess::Auto, &SolveOptions::default())
             .unwrap_err();

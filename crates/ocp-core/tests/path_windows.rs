@@ -1,35 +1,10 @@
 //! Path constraints restricted to windows of normalised time
 //! (`Phase::add_path_constraint_in`) and the periodicity event.
 
+mod common;
+use common::{DoubleIntegrator, Effort, ScaledIntegral};
 use ocp_core::*;
 
-struct Di;
-impl PhaseFunction for Di {
-    fn num_outputs(&self) -> usize {
-        2
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &PointArgs<'_, D>,
-        o: &mut [D],
-    ) {
-        o[0] = a.x[1];
-        o[1] = a.u[0];
-    }
-}
-struct U2;
-impl PhaseFunction for U2 {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &PointArgs<'_, D>,
-        o: &mut [D],
-    ) {
-        o[0] = a.u[0] * a.u[0];
-    }
-}
 struct Pos;
 impl PhaseFunction for Pos {
     fn num_outputs(&self) -> usize {
@@ -43,19 +18,6 @@ impl PhaseFunction for Pos {
         o[0] = a.x[0];
     }
 }
-struct Half;
-impl BoundaryFunction for Half {
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        a: &BoundaryArgs<'_, D>,
-        o: &mut [D],
-    ) {
-        o[0] = a.integrals[0][0] * 0.5;
-    }
-}
 
 /// Bryson–Denham (x ≤ 1/9) with the bound imposed only for τ ≤ 0.25: the
 /// optimum lies strictly between the unconstrained J = 2 and the fully
@@ -67,8 +29,8 @@ fn bryson_denham(windows: Option<Vec<(f64, f64)>>) -> Solution {
     ph.add_state(Variable::new("v").fixed_initial(1.0).fixed_final(-1.0));
     ph.add_control(Variable::new("u"));
     ph.set_duration(TimeSpec::fixed(1.0));
-    ph.set_dynamics(Di);
-    ph.add_integrand(&["u2"], U2);
+    ph.set_dynamics(DoubleIntegrator);
+    ph.add_integrand(&["u2"], Effort(1.0));
     match windows {
         Some(w) => {
             ph.add_path_constraint_in("x max", Pos, vec![f64::NEG_INFINITY], vec![1.0 / 9.0], w)
@@ -77,7 +39,7 @@ fn bryson_denham(windows: Option<Vec<(f64, f64)>>) -> Solution {
     };
     let mut pb = Problem::new("bd");
     pb.add_phase(ph);
-    pb.set_objective(vec![], Half);
+    pb.set_objective(vec![], ScaledIntegral(0.5));
     pb.solve(&Guess::Auto, &SolveOptions::default()).unwrap()
 }
 
@@ -117,11 +79,11 @@ fn window_outside_the_unit_interval_is_a_typed_error() {
     ph.add_state(Variable::new("x"));
     ph.add_state(Variable::new("v"));
     ph.add_control(Variable::new("u"));
-    ph.set_dynamics(Di);
+    ph.set_dynamics(DoubleIntegrator);
     ph.add_path_constraint_in("bad", Pos, vec![0.0], vec![1.0], vec![(0.5, 1.5)]);
     let mut pb = Problem::new("bad");
     pb.add_phase(ph);
-    pb.set_objective(vec![], Half);
+    pb.set_objective(vec![], ScaledIntegral(0.5));
     let e = pb.validate().unwrap_err().to_string();
     assert!(e.contains("window") && e.contains("1.5"), "{e}");
 }
@@ -135,8 +97,8 @@ fn periodicity_event_imposes_the_signed_permutation_with_shift() {
     ph.add_state(Variable::new("v").bounds(-5.0, 5.0));
     ph.add_control(Variable::new("u").bounds(-3.0, 3.0));
     ph.set_duration(TimeSpec::fixed(1.0));
-    ph.set_dynamics(Di);
-    ph.add_integrand(&["u2"], U2);
+    ph.set_dynamics(DoubleIntegrator);
+    ph.add_integrand(&["u2"], Effort(1.0));
     let mut pb = Problem::new("per");
     pb.add_phase(ph);
     let map = Periodicity::permuted(&[1, 0], [0, 1])
@@ -156,7 +118,7 @@ fn periodicity_event_imposes_the_signed_permutation_with_shift() {
         )
         .is_err()
     );
-    pb.set_objective(vec![], Half);
+    pb.set_objective(vec![], ScaledIntegral(0.5));
     let s = pb.solve(&Guess::Auto, &SolveOptions::default()).unwrap();
     assert!(s.status.is_success());
     let ph = &s.phases[0];

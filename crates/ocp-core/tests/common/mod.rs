@@ -246,3 +246,37 @@ pub fn kitchen_sink(n: usize) -> Problem {
     pb.set_objective(vec![Endpoint::end(1)], Ratio);
     pb
 }
+
+/// ẋ = v, v̇ = u (states x, v; control u).
+pub struct DoubleIntegrator;
+impl PhaseFunction for DoubleIntegrator {
+    fn num_outputs(&self) -> usize {
+        2
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, o: &mut [D]) {
+        o[0] = a.x[1];
+        o[1] = a.u[0];
+    }
+}
+
+/// The integrand w u².
+pub struct Effort(pub f64);
+impl PhaseFunction for Effort {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &PointArgs<'_, D>, o: &mut [D]) {
+        o[0] = a.u[0] * a.u[0] * self.0;
+    }
+}
+
+/// The objective c · (first integral of the first phase).
+pub struct ScaledIntegral(pub f64);
+impl BoundaryFunction for ScaledIntegral {
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, a: &BoundaryArgs<'_, D>, o: &mut [D]) {
+        o[0] = a.integrals[0][0] * self.0;
+    }
+}
