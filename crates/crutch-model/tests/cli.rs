@@ -863,6 +863,14 @@ fn a_failed_solve_is_diagnosed() {
     let groups = d["groups"].as_array().unwrap();
     assert!(!groups.is_empty());
     assert!(groups[0]["l1_scaled"].as_f64().unwrap() > 1e-4);
+    // event rows are reported by their names, not their numbers
+    for g in groups.iter().filter(|g| g["kind"] == "event") {
+        let at = g["worst_at"].as_str().unwrap();
+        assert!(
+            at.starts_with("event '") && !at.contains(" output "),
+            "{at}"
+        );
+    }
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
             .unwrap();

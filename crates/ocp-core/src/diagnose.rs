@@ -169,6 +169,8 @@ impl Diagnosis {
 struct Relaxed {
     /// Original row, or `None` for a bound.
     row: Option<usize>,
+    /// (event, output) of an event row, for its name.
+    event: Option<(usize, usize)>,
     /// The bounded variable of a bound row.
     var: usize,
     group: usize,
@@ -385,6 +387,7 @@ fn build_groups(problem: &Problem, nlp: &OcpNlp, opts: &DiagnosisOptions) -> Gro
                 for j in r0..r0 + n_res {
                     relaxed.push(Relaxed {
                         row: Some(j),
+                        event: None,
                         var: 0,
                         group: dyn_g,
                     });
@@ -397,6 +400,7 @@ fn build_groups(problem: &Problem, nlp: &OcpNlp, opts: &DiagnosisOptions) -> Gro
                     if relax {
                         relaxed.push(Relaxed {
                             row: Some(j),
+                            event: None,
                             var: 0,
                             group: g,
                         });
@@ -410,6 +414,7 @@ fn build_groups(problem: &Problem, nlp: &OcpNlp, opts: &DiagnosisOptions) -> Gro
                 for j in r..r + pl.nx {
                     relaxed.push(Relaxed {
                         row: Some(j),
+                        event: None,
                         var: 0,
                         group: dyn_g,
                     });
@@ -417,7 +422,7 @@ fn build_groups(problem: &Problem, nlp: &OcpNlp, opts: &DiagnosisOptions) -> Gro
             }
         }
     }
-    for (e, &(r, c)) in problem.events.iter().zip(&lay.event_rows) {
+    for (ei, (e, &(r, c))) in problem.events.iter().zip(&lay.event_rows).enumerate() {
         let g = group(
             format!("event '{}'", e.name()),
             GroupKind::Event,
@@ -429,6 +434,7 @@ fn build_groups(problem: &Problem, nlp: &OcpNlp, opts: &DiagnosisOptions) -> Gro
         for j in r..r + c {
             relaxed.push(Relaxed {
                 row: Some(j),
+                event: Some((ei, j - r)),
                 var: 0,
                 group: g,
             });
@@ -449,6 +455,7 @@ fn build_groups(problem: &Problem, nlp: &OcpNlp, opts: &DiagnosisOptions) -> Gro
                 bound_rows.push((var, xl[var], xu[var]));
                 relaxed.push(Relaxed {
                     row: None,
+                    event: None,
                     var,
                     group: g,
                 });
@@ -586,9 +593,13 @@ impl Problem {
                 continue;
             }
             let r = &elastic.relaxed[at];
-            let worst_at = match r.row {
-                Some(j) => base.describe_constraint(j),
-                None => base.describe_variable(r.var),
+            let worst_at = match (r.event, r.row) {
+                (Some((e, i)), _) => {
+                    let ev = &self.events[e];
+                    format!("event '{}' {}", ev.name(), ev.output_name(i))
+                }
+                (None, Some(j)) => base.describe_constraint(j),
+                (None, None) => base.describe_variable(r.var),
             };
             out.push(GroupViolation {
                 group: groups.names[g].0.clone(),

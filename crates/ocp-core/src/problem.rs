@@ -664,6 +664,8 @@ pub struct Event {
     pub(crate) upper: Vec<f64>,
     pub(crate) nominal: Vec<f64>,
     pub(crate) variables: Vec<Variable>,
+    /// One name per output (empty: outputs are numbered).
+    pub(crate) output_names: Vec<String>,
 }
 
 impl std::fmt::Debug for Event {
@@ -698,6 +700,7 @@ impl Event {
             upper,
             nominal: vec![],
             variables: vec![],
+            output_names: vec![],
         }
     }
     /// `f(args) = 0`.
@@ -719,9 +722,22 @@ impl Event {
         self.nominal = nominal;
         self
     }
+    /// A name per output (e.g. "foot height"), used in reports such as the
+    /// infeasibility diagnosis.
+    pub fn with_output_names(mut self, names: Vec<String>) -> Self {
+        self.output_names = names;
+        self
+    }
     /// The event name.
     pub fn name(&self) -> &str {
         &self.name
+    }
+    /// The name of output `i` (its number when the outputs are not named).
+    pub fn output_name(&self, i: usize) -> String {
+        self.output_names
+            .get(i)
+            .cloned()
+            .unwrap_or_else(|| format!("output {i}"))
     }
 }
 
@@ -852,6 +868,9 @@ impl Problem {
             check_len(&loc, "upper", e.num_outputs, e.upper.len())?;
             for i in 0..e.num_outputs {
                 check_bounds(&loc, &format!("output {i}"), e.lower[i], e.upper[i])?;
+            }
+            if !e.output_names.is_empty() {
+                check_len(&loc, "output names", e.num_outputs, e.output_names.len())?;
             }
             if !e.nominal.is_empty() {
                 check_len(&loc, "nominal", e.num_outputs, e.nominal.len())?;

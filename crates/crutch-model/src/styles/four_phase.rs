@@ -220,7 +220,7 @@ impl GaitStyle for FourPhase {
                 opts: topts(shift),
             };
             let (lo, hi) = tr.bounds();
-            let nom = tr.nominal();
+            let (nom, names) = (tr.nominal(), tr.output_names());
             let mut ev = Event::new(
                 name,
                 vec![Endpoint::end(idx[a]), Endpoint::start(idx[b])],
@@ -228,7 +228,8 @@ impl GaitStyle for FourPhase {
                 lo,
                 hi,
             )
-            .with_nominal(nom);
+            .with_nominal(nom)
+            .with_output_names(names);
             let keep_both = matches!(kind, TransitionKind::StrikeKeepBoth { .. });
             let strike = match kind {
                 TransitionKind::StrikeKeepBoth { new, old }

@@ -267,6 +267,61 @@ impl Transition {
         (lo, up)
     }
 
+    /// A name per output, in the order of [`Transition::bounds`] (for
+    /// reports such as the infeasibility diagnosis).
+    pub fn output_names(&self) -> Vec<String> {
+        let mut n: Vec<String> = Vec::new();
+        let add = |k: usize, what: &str, n: &mut Vec<String>| {
+            n.extend((0..k).map(|i| format!("{what} {i}")));
+        };
+        if self.is_strike() {
+            n.push("striking point x − floor point [m]".into());
+            n.push("striking point height [m]".into());
+        }
+        add(self.n_pos(), "position continuity", &mut n);
+        add(
+            self.n_vel(),
+            "velocity continuity / impulse balance",
+            &mut n,
+        );
+        add(
+            2 * self.post_velocity_constraints().len(),
+            "post-impact contact velocity",
+            &mut n,
+        );
+        if self.is_soft() {
+            let k = if self.opts.touchdown_gap.is_some() {
+                4
+            } else {
+                2
+            };
+            add(k, "touchdown velocity", &mut n);
+        }
+        match self.kind {
+            TransitionKind::StrikeRelease { .. } => {
+                n.push("striking point's normal velocity before the strike (≤ 0) [m/s]".into());
+                n.push("released point's normal velocity after the strike (≥ 0) [m/s]".into());
+            }
+            TransitionKind::StrikeKeepBoth { .. } => {
+                n.push("striking point's normal velocity before the strike (≤ 0) [m/s]".into())
+            }
+            TransitionKind::SoftStrike { .. } => {}
+            TransitionKind::LiftOff { .. } => add(2, "lift-off force", &mut n),
+            TransitionKind::LiftOffByMomentStep { .. } => n.push("lift-off acceleration".into()),
+        }
+        if self.opts.impulse_friction {
+            add(
+                2 * self.impulse_contacts().len(),
+                "impulse friction cone",
+                &mut n,
+            );
+        }
+        if self.strike_mode().is_some() {
+            n.push("strike mode".into());
+        }
+        n
+    }
+
     /// Row scaling of the outputs.
     pub fn nominal(&self) -> Vec<f64> {
         let d = &self.ctx.model.derived;

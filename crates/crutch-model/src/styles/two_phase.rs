@@ -153,7 +153,7 @@ impl GaitStyle for TwoPhase {
             opts: topts(false),
         };
         let (lo, hi) = e1.bounds();
-        let nom = e1.nominal();
+        let (nom, names) = (e1.nominal(), e1.output_names());
         let e1_idx = pb.add_event(
             Event::new(
                 "E1 crutch strike",
@@ -163,7 +163,8 @@ impl GaitStyle for TwoPhase {
                 hi,
             )
             .with_variables(impulse_vars("T", mg))
-            .with_nominal(nom),
+            .with_nominal(nom)
+            .with_output_names(names),
         );
         let e2 = Transition {
             ctx,
@@ -177,7 +178,7 @@ impl GaitStyle for TwoPhase {
             opts: topts(true),
         };
         let (lo, hi) = e2.bounds();
-        let nom = e2.nominal();
+        let (nom, names) = (e2.nominal(), e2.output_names());
         let e2_idx = pb.add_event(
             Event::new(
                 "E2 foot strike",
@@ -187,7 +188,8 @@ impl GaitStyle for TwoPhase {
                 hi,
             )
             .with_variables(impulse_vars("F", mg))
-            .with_nominal(nom),
+            .with_nominal(nom)
+            .with_output_names(names),
         );
         add_cost_and_prescriptions(&mut pb, opts, 2);
 
