@@ -525,8 +525,13 @@ impl GaitPlugin for CrutchApp {
     }
 
     fn figure_title(&self, s: &Summary) -> String {
+        let checks = if s.success && !s.checks_passed {
+            ", post-checks FAILED"
+        } else {
+            ""
+        };
         format!(
-            "{} {} gait cycle: stride {:.2} m, cycle {:.2} s, J = {:.1} ({})",
+            "{} {} gait cycle: stride {:.2} m, cycle {:.2} s, J = {:.1} ({}{checks})",
             s.style, s.formulation, s.stride_length_m, s.cycle_time_s, s.objective, s.status
         )
     }
@@ -553,6 +558,15 @@ mod tests {
     use gait_core::app::plots::{MARKER_COLOR, svg_census, svg_color};
     use gait_core::app::{Command, RUN_FILES};
     use std::path::PathBuf;
+
+    /// The figures' title says when a converged gait failed a post-check.
+    #[test]
+    fn figure_title_reports_failed_post_checks() {
+        let mut s = crate::summary::tests_support::example();
+        assert!(!CrutchApp.figure_title(&s).contains("FAILED"));
+        s.checks_passed = false;
+        assert!(CrutchApp.figure_title(&s).contains("post-checks FAILED"));
+    }
 
     #[test]
     fn clap_definition_is_consistent() {

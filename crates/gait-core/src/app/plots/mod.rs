@@ -164,6 +164,32 @@ pub struct PanelFigure {
 }
 
 /// Splits a curve into runs of finite points.
+/// An axis tick label: the shortest of up to 6 significant digits, without
+/// trailing zeros and without a negative zero ("14000", "0.3", "0", "1.5e-5").
+pub fn tick_label(v: f64) -> String {
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    let a = v.abs();
+    if a < 1e-12 {
+        return "0".into();
+    }
+    if !(1e-3..1e6).contains(&a) {
+        let s = format!("{v:.5e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        return format!("{m}e{e}");
+    }
+    let digits = (5 - a.log10().floor() as i32).clamp(0, 8) as usize;
+    let s = format!("{v:.digits$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" { "0".into() } else { s }
+}
+
 fn finite_runs(x: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
     let mut runs = Vec::new();
     let mut cur = Vec::new();
@@ -279,6 +305,8 @@ fn draw_panel(
         .light_line_style(WHITE.mix(0.0))
         .x_desc(&fig.x_label)
         .y_desc(&panel.y_label)
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
         .draw()
         .map_err(&err)?;
     let mid = 0.5 * (xa + xb);
@@ -407,6 +435,23 @@ pub fn svg_color(c: RGBColor) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tick_labels_are_short_and_never_negative_zero() {
+        for (v, want) in [
+            (-0.0, "0"),
+            (1e-15, "0"),
+            (14000.0, "14000"),
+            (0.30000000000000004, "0.3"),
+            (-2.5, "-2.5"),
+            (1.5e-5, "1.5e-5"),
+            (2.0e6, "2e6"),
+            (123.456, "123.456"),
+            (-0.0001, "-1e-4"),
+        ] {
+            assert_eq!(tick_label(v), want, "{v}");
+        }
+    }
 
     #[test]
     fn panels_have_all_series_and_markers() {

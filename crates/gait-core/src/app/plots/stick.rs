@@ -163,6 +163,8 @@ pub fn plot_stick_figures(data: &StickFigureData, path: &Path) -> Result<(), Plo
         .disable_mesh()
         .x_desc("x [m]")
         .y_desc("y [m]")
+        .x_label_formatter(&|v| super::tick_label(*v))
+        .y_label_formatter(&|v| super::tick_label(*v))
         .draw()
         .map_err(&err)?;
 
