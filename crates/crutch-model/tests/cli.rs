@@ -22,6 +22,12 @@ fn run(args: &[&str]) -> Output {
     bin().args(args).output().expect("binary runs")
 }
 
+/// A JSON file written by a run.
+fn read_json(path: &std::path::Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 #[test]
 fn default_config_round_trips_through_the_binary() {
     let out = run(&["--print-default-config"]);
@@ -193,8 +199,7 @@ fn small_solve_writes_every_output() {
     assert_eq!(s["impact_energy_loss_j"].as_array().unwrap().len(), 2);
     assert!(s["checks"]["all_passed"].is_boolean());
     // the solution is the full ocp-core solution
-    let sol: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("solution.json")).unwrap()).unwrap();
+    let sol = read_json(&dir.join("solution.json"));
     assert_eq!(sol["phases"].as_array().unwrap().len(), 2);
     // figures: one trunk per stick figure, phase markers in every trajectory panel
     let stick = gait_core::app::plots::svg_census(
@@ -334,9 +339,7 @@ fn four_phase_cycle_runs_from_the_command_line() {
         .output()
         .expect("binary runs");
     assert!(out.status.success(), "{}", text(&out.stderr));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
-            .unwrap();
+    let s = read_json(&out_dir.join("summary.json"));
     assert_eq!(s["status"], "Success");
     assert_eq!(s["style"], "four-phase");
     let j = s["objective"].as_f64().unwrap();
@@ -855,9 +858,7 @@ fn a_failed_solve_is_diagnosed() {
         stdout.contains("diagnosis (Success): these constraint groups cannot all hold"),
         "{stdout}"
     );
-    let d: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("diagnosis.json")).unwrap())
-            .unwrap();
+    let d = read_json(&out_dir.join("diagnosis.json"));
     assert_eq!(d["status"], "Success");
     assert_eq!(d["feasible"], false);
     let groups = d["groups"].as_array().unwrap();
@@ -871,9 +872,7 @@ fn a_failed_solve_is_diagnosed() {
             "{at}"
         );
     }
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
-            .unwrap();
+    let s = read_json(&out_dir.join("summary.json"));
     assert_eq!(s["diagnosis"], d);
     // a feasible prescription needs no diagnosis: the stale file goes
     std::fs::write(
@@ -889,8 +888,7 @@ fn a_failed_solve_is_diagnosed() {
     ]);
     assert!(o.status.success(), "{}", text(&o.stderr));
     assert!(!out_dir.join("diagnosis.json").exists());
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
-            .unwrap();
+    let s = read_json(&out_dir.join("summary.json"));
     assert!(s.get("diagnosis").is_none());
+    std::fs::remove_dir_all(&dir).ok();
 }
